@@ -125,6 +125,12 @@ fn the_air_loses_exactly_the_momentum_the_grains_gain() {
         "worst overlap {worst}, warnings {}",
         s["warnings"]
     );
+    // The default step is within the accuracy budget: no step warning.
+    assert!(
+        !s["warnings"].to_string().contains("accuracy budget"),
+        "{}",
+        s["warnings"]
+    );
     let header = std::fs::read_to_string(dir.path().join("series.csv")).unwrap();
     // INTERFACE.md's columns, then q/m at each output height, then in the size classes (the
     // default lognormal sand: finer and coarser than its median).
@@ -173,6 +179,36 @@ fn the_air_loses_exactly_the_momentum_the_grains_gain() {
         }
     }
     assert!(checked > 0, "no bin held both classes");
+}
+
+#[test]
+fn a_step_past_the_accuracy_budget_runs_and_says_what_it_costs() {
+    // t_c/6: past the budget t_c/10, within the refusal t_c/5 (DESIGN section 3).
+    let dir = tempfile::tempdir().unwrap();
+    run(
+        dir.path(),
+        &[
+            "--set",
+            "dem.steps_per_contact=6",
+            "--set",
+            "run.t_max=0.01",
+        ],
+        None,
+    );
+    let warnings = summary(dir.path())["warnings"].to_string();
+    assert!(
+        warnings.contains("t_c/6.0, past the accuracy budget t_c/10"),
+        "{warnings}"
+    );
+    // Past the refusal: refused before anything runs, with the bound.
+    let o = aeolian(
+        &["run", "--set", "dem.steps_per_contact=4.5"],
+        &dir.path().join("refused"),
+        None,
+    );
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("dem.steps_per_contact = 4.5"), "{err}");
 }
 
 #[test]

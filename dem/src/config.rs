@@ -10,8 +10,9 @@
 //!     k_t: None,                     // Some(571.4): default 2/7 k_n
 //!     gamma_t: 0.0,                  // LAMMPS's tangential damping (1/s)
 //!     rolling: None,                 // or ElasticPlastic(mu_r: 0.1, damping_ratio: 0.0) (Ai et al. 2011)
-//!     dt: None,                      // Some(2e-7): default t_c/20
-//!     min_steps_per_contact: 20.0,   // dt may not exceed t_c / this
+//!     dt: None,                      // Some(2e-7): default t_c / steps_per_contact
+//!     steps_per_contact: 20.0,       // the default dt is t_c / this (the accuracy budget)
+//!     min_steps_per_contact: 5.0,    // dt may not exceed t_c / this (stability, refused above)
 //!     sleeping: (enabled: true, speed: 1e-3, time: 2e-3, wake_speed: 1e-2),
 //!     broad_phase: Grid,             // or Bvh
 //!     skin: Fraction(0.1),           // or Metres(2.5e-5)
@@ -58,14 +59,24 @@ pub struct DemConfig {
     /// μ_r R* |F_n|, that stands for the angularity of sand that disks lack (DESIGN section 3).
     /// See [`RollingConfig`].
     pub rolling: RollingConfig,
-    /// Contact time step Δt2 (s) (default: `None` = t_c / `min_steps_per_contact` = t_c/20, t_c the
-    /// contact time of the lightest pair). A larger value is refused with the bound in the message.
+    /// Contact time step Δt2 (s) (default: `None` = t_c / `steps_per_contact`, t_c the contact
+    /// time of the lightest pair). A value past t_c / `min_steps_per_contact` is refused with the
+    /// bound in the message; one past the accuracy budget t_c/[`ACCURACY_STEPS`](crate::ACCURACY_STEPS) runs with
+    /// [`DemParams::step_warning`](crate::DemParams::step_warning).
     pub dt: Option<f64>,
-    /// Safety factor of the step bound: Δt2 ≤ t_c / `min_steps_per_contact`, ≥ 10 (default:
-    /// `20.0`, DESIGN section 3). Explicit integration of a contact is stable up to Δt2 = t_c/1.6
-    /// but loses accuracy and energy well before; DESIGN section 11 puts the failure near t_c/10.
-    /// Lower it only to reproduce another code's scene (LAMMPS's bed-10k benchmark runs its
-    /// lightest pair at t_c/14.8).
+    /// The default step Δt2 = t_c / `steps_per_contact` when `dt` is unset (default: `20.0`).
+    /// DESIGN section 3: the step is set by accuracy. `aeolian tradeoff --stage dem` measures the
+    /// head-on restitution and contact-time errors (t_c/20: 0.15 % and 0.37 %; t_c/10: 0.43 % and
+    /// 0.95 %, the largest within the 1 % budget), and `--stage stiffness` what the step changes in
+    /// the splash and the coupled run.
+    pub steps_per_contact: f64,
+    /// The refusal: Δt2 ≤ t_c / `min_steps_per_contact`, ≥ [`MIN_STEPS_PER_CONTACT_FLOOR`]
+    /// (default: `5.0`). DESIGN section 3: the refusal is set by stability, with a margin: a
+    /// packed bed of the lightest grains blows up near Δt2 = t_c/2.3 (`aeolian tradeoff --stage
+    /// dem`, the settling-bed map), so t_c/5 keeps a factor two. Between the accuracy budget and
+    /// the refusal a run goes on with a warning that names its error.
+    ///
+    /// [`MIN_STEPS_PER_CONTACT_FLOOR`]: crate::MIN_STEPS_PER_CONTACT_FLOOR
     pub min_steps_per_contact: f64,
     /// Sleeping of quiescent grains (default: enabled, see [`SleepingConfig`]).
     pub sleeping: SleepingConfig,
@@ -99,7 +110,8 @@ impl Default for DemConfig {
             gamma_t: 0.0,
             rolling: RollingConfig::None,
             dt: None,
-            min_steps_per_contact: 20.0,
+            steps_per_contact: 20.0,
+            min_steps_per_contact: 5.0,
             sleeping: SleepingConfig::default(),
             broad_phase: BroadPhaseKind::Grid,
             skin: Skin::Fraction(0.1),
@@ -113,8 +125,8 @@ impl DemConfig {
     /// The exact contact law of the LAMMPS bed-10k benchmark
     /// (`../shared/anchors/lammps-bed10k/in.bench`): `gran/hooke/history` with k_n = 1000 N/m,
     /// k_t = 2/7 k_n, γ_n = 20 360.88 1/s, γ_t = 0, μ = 0.5, dt = 5e-7 s, skin 25 µm, g = 9.8 m/s²,
-    /// sleeping off. Its step is t_c/14.8 for the lightest pair (two 0.2 mm grains), so
-    /// `min_steps_per_contact` is lowered to 14 to accept it.
+    /// sleeping off. Its step is t_c/14.8 for the lightest pair (two 0.2 mm grains), within the
+    /// accuracy budget and the refusal.
     pub fn lammps_bed10k() -> Self {
         Self {
             normal_law: NormalLawConfig::Linear,
@@ -126,7 +138,8 @@ impl DemConfig {
             gamma_t: 0.0,
             rolling: RollingConfig::None,
             dt: Some(5.0e-7),
-            min_steps_per_contact: 14.0,
+            steps_per_contact: 20.0,
+            min_steps_per_contact: 5.0,
             sleeping: SleepingConfig {
                 enabled: false,
                 ..SleepingConfig::default()

@@ -48,9 +48,11 @@
 //! a whole elastic collision is *third* order, measured p = 3.0 over Δt2 = t_c/20, t_c/40, t_c/80
 //! (`tests/energy_convergence.rs`): the O(Δt²) error of the modified energy vanishes once the
 //! contact is over, and what remains comes from the force's kinks at touch and release. The step
-//! must resolve the contact: [`DemParams`] refuses Δt2 > t_c/`min_steps_per_contact` (t_c/20 by
-//! default, t_c = π/(ω0 √(1 − ζ²)) of the two lightest grains; Hertz at `design_speed`) and says the
-//! bound; at run time an overlap beyond half the smaller radius, or a non-finite velocity, stops
+//! must resolve the contact: the default step is t_c/`steps_per_contact` (t_c = π/(ω0 √(1 − ζ²))
+//! of the two lightest grains; Hertz at `design_speed`), chosen by accuracy; [`DemParams`] refuses
+//! Δt2 > t_c/`min_steps_per_contact` (t_c/5 by default: stability, with a margin of two over the
+//! measured blow-up of a packed bed) and says the bound, and a step past the accuracy budget
+//! t_c/[`ACCURACY_STEPS`] gets [`DemParams::step_warning`]; at run time an overlap beyond half the smaller radius, or a non-finite velocity, stops
 //! the step with [`DemError`] naming the grains, the step and the likely fix.
 //!
 //! ## Design decision 1: a deterministic, allocation-free parallel step
@@ -144,7 +146,9 @@ pub use config::{
 pub use contact::{NormalLaw, RollingLaw, TangentialLaw};
 pub use error::{DemError, Partner, StepContext};
 pub use events::{ContactEnd, EventLog, Impact, Rest};
-pub use params::{DemParams, DemScene, NormalLawParams, sphere_mass};
+pub use params::{
+    ACCURACY_STEPS, DemParams, DemScene, MIN_STEPS_PER_CONTACT_FLOOR, NormalLawParams, sphere_mass,
+};
 pub use report::AdvanceReport;
 pub use state::{ContactState, GrainState, ListState, STATE_FORMAT, WorldState};
 pub use storage::Motion;

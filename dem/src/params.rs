@@ -10,9 +10,20 @@ use crate::error::{DemError, invalid};
 use glam::DVec2;
 use std::f64::consts::PI;
 
-/// Smallest accepted `min_steps_per_contact` (DESIGN section 11: explicit integration fails near
-/// Δt2 = t_c/10).
-pub const MIN_STEPS_PER_CONTACT_FLOOR: f64 = 10.0;
+/// Smallest accepted `min_steps_per_contact`: a packed bed of the lightest grains blows up near
+/// Δt2 = t_c/2.3 (`aeolian tradeoff --stage dem`, the settling-bed map), so no scene may ask for a
+/// step within a factor 1.3 of that.
+pub const MIN_STEPS_PER_CONTACT_FLOOR: f64 = 3.0;
+
+/// The accuracy budget of the step, Δt2 ≤ t_c / `ACCURACY_STEPS` (DESIGN section 3: 1 % on the
+/// head-on restitution and contact time; `aeolian tradeoff --stage dem` measured 0.43 % and 0.95 %
+/// at t_c/10, first order in the step). A larger step (up to the refusal) runs with
+/// [`DemParams::step_warning`].
+pub const ACCURACY_STEPS: f64 = 10.0;
+
+/// The head-on contact-time error measured at Δt2 = t_c/[`ACCURACY_STEPS`] (the larger of the
+/// two errors of the budget), from which [`DemParams::step_warning`] extrapolates at first order.
+const CONTACT_TIME_ERROR_AT_BUDGET: f64 = 0.0095;
 
 /// What the `dem` section needs from the rest of the scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -267,12 +278,25 @@ impl DemParams {
             return Err(invalid(
                 "min_steps_per_contact",
                 divisor,
-                "must be >= 10 (explicit contact integration fails near dt = t_c/10)",
+                format!(
+                    "must be >= {MIN_STEPS_PER_CONTACT_FLOOR} (a packed bed blows up near dt = t_c/2.3)"
+                ),
+            ));
+        }
+        let per_contact = config.steps_per_contact;
+        if !(per_contact.is_finite() && per_contact >= divisor) {
+            return Err(invalid(
+                "steps_per_contact",
+                per_contact,
+                format!(
+                    "must be >= dem.min_steps_per_contact = {divisor} (the default step \
+                     t_c/steps_per_contact may not exceed the refusal t_c/min_steps_per_contact)"
+                ),
             ));
         }
         let bound = contact_time / divisor;
         let dt = match config.dt {
-            None => bound,
+            None => contact_time / per_contact,
             Some(dt) => {
                 positive("dt", dt, "must be > 0 s")?;
                 if dt > bound {
@@ -345,9 +369,41 @@ impl DemParams {
         }
     }
 
-    /// Stability bound t_c / `min_steps_per_contact` (t_c/20 by default) (s).
+    /// Stability bound t_c / `min_steps_per_contact` (t_c/5 by default) (s): a larger step is
+    /// refused.
     pub fn dt_bound(&self) -> f64 {
         self.contact_time / self.config.min_steps_per_contact
+    }
+
+    /// The accuracy budget t_c / [`ACCURACY_STEPS`] (s): the largest step within 1 % on the
+    /// head-on restitution and contact time.
+    pub fn dt_budget(&self) -> f64 {
+        self.contact_time / ACCURACY_STEPS
+    }
+
+    /// Contact steps per contact time of the lightest pair, t_c / Δt2.
+    pub fn steps_per_contact(&self) -> f64 {
+        self.contact_time / self.dt
+    }
+
+    /// A warning when the step is past the accuracy budget (but within the refusal): the step as
+    /// a fraction of t_c and the contact-time error it costs, extrapolated at first order from the
+    /// measured error at the budget (`aeolian tradeoff --stage dem` measures it exactly).
+    pub fn step_warning(&self) -> Option<String> {
+        let n = self.steps_per_contact();
+        // A rounding of dt set from t_c/10 must not warn.
+        if n >= ACCURACY_STEPS * (1.0 - 1e-9) {
+            return None;
+        }
+        let error = CONTACT_TIME_ERROR_AT_BUDGET * ACCURACY_STEPS / n;
+        Some(format!(
+            "dem.dt = {:.3e} s is t_c/{n:.1}, past the accuracy budget t_c/{ACCURACY_STEPS} = {:.3e} s: \
+             head-on contacts are off by about {:.1} % in contact time (and less in restitution); \
+             lower dem.dt (or leave it unset) for results within 1 %",
+            self.dt,
+            self.dt_budget(),
+            100.0 * error
+        ))
     }
 
     /// Contact step Δt2 (s).
@@ -420,13 +476,14 @@ mod tests {
     }
 
     #[test]
-    fn default_step_is_a_twentieth_of_the_contact_time() {
+    fn default_step_is_the_contact_time_over_steps_per_contact() {
         let p = DemParams::new(&DemConfig::default(), &scene()).unwrap();
         let m = sphere_mass(1e-4, 2650.0) / 2.0;
         let zeta = damping_ratio_from_restitution(0.9);
         let tc = PI / ((2000.0 / m).sqrt() * (1.0 - zeta * zeta).sqrt());
         assert!((p.contact_time() - tc).abs() < 1e-12 * tc);
-        assert_eq!(p.dt(), p.dt_bound());
+        assert_eq!(p.dt(), tc / DemConfig::default().steps_per_contact);
+        assert!(p.dt() < p.dt_bound());
         assert!((p.k_t() - 2000.0 * 2.0 / 7.0).abs() < 1e-12);
         assert!((p.skin() - 2.5e-5).abs() < 1e-18);
     }
@@ -455,15 +512,58 @@ mod tests {
         let err = DemParams::new(&cfg, &scene()).unwrap_err();
         let msg = err.to_string();
         assert!(
-            msg.starts_with("dt = 0.00001") && msg.contains("t_c/20 ="),
+            msg.starts_with("dt = 0.00001") && msg.contains("t_c/5 ="),
             "{msg}"
         );
-        // The LAMMPS bench step is past t_c/20 for its lightest pair: refused by default.
+        // The LAMMPS bench step is past t_c/20 for its lightest pair: refused with that bound.
         let cfg = DemConfig {
             min_steps_per_contact: 20.0,
             ..DemConfig::lammps_bed10k()
         };
         assert!(DemParams::new(&cfg, &scene()).is_err());
+    }
+
+    #[test]
+    fn the_default_step_is_within_the_budget_and_a_step_past_it_warns_until_the_refusal() {
+        let default = DemParams::new(&DemConfig::default(), &scene()).unwrap();
+        let t_c = default.contact_time();
+        assert!((default.dt() - t_c / DemConfig::default().steps_per_contact).abs() < 1e-9 * t_c);
+        assert!(default.step_warning().is_none());
+        // Exactly the budget: no warning (a rounding must not warn).
+        let at = |n: f64| DemConfig {
+            dt: Some(t_c / n),
+            ..DemConfig::default()
+        };
+        let budget = DemParams::new(&at(ACCURACY_STEPS), &scene()).unwrap();
+        assert!(budget.step_warning().is_none());
+        // Between the budget and the refusal: accepted, with the error it costs.
+        let p = DemParams::new(&at(6.0), &scene()).unwrap();
+        let w = p.step_warning().expect("t_c/6 is past the budget");
+        assert!(w.contains("t_c/6.0") && w.contains("1.6 %"), "{w}");
+        // Past the refusal t_c/5: refused.
+        assert!(DemParams::new(&at(4.9), &scene()).is_err());
+        // The default step may not exceed the refusal, and the refusal has its floor.
+        let err = DemParams::new(
+            &DemConfig {
+                steps_per_contact: 4.0,
+                ..DemConfig::default()
+            },
+            &scene(),
+        )
+        .unwrap_err();
+        assert!(
+            err.to_string().starts_with("steps_per_contact = 4"),
+            "{err}"
+        );
+        let err = DemParams::new(
+            &DemConfig {
+                min_steps_per_contact: 2.0,
+                ..DemConfig::default()
+            },
+            &scene(),
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains(">= 3"), "{err}");
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! Law: explicit integration of a contact is stable only for Δt2 well below the contact time;
-//! past the bound t_c/20 the scheme overshoots and the overlap explodes. The run must stop with
+//! past the bound (t_c/5: refused) the scheme overshoots and the overlap explodes. The run must stop with
 //! an error that names the grains, the step and the fix, never continue with garbage or NaN.
 //! Source: DESIGN section 11 (method failures). Tolerance: none (the error must occur, and it must
 //! be the overlap error, raised before any position becomes non-finite).
@@ -60,14 +60,14 @@ fn a_spring_too_soft_for_the_impact_stops_with_the_stiffness_fix() {
 
 #[test]
 fn the_scene_check_refuses_the_step_and_says_the_bound() {
-    let cfg = DemConfig {
-        dt: Some(1e-6),
-        ..DemConfig::default()
-    };
-    let err = DemParams::new(&cfg, &scene(R, R)).unwrap_err();
     let bound = DemParams::new(&DemConfig::default(), &scene(R, R))
         .unwrap()
         .dt_bound();
+    let cfg = DemConfig {
+        dt: Some(1.01 * bound),
+        ..DemConfig::default()
+    };
+    let err = DemParams::new(&cfg, &scene(R, R)).unwrap_err();
     let msg = err.to_string();
     assert!(msg.contains(&format!("{bound:.4e}")), "{msg}");
 }

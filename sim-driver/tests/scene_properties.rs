@@ -235,6 +235,7 @@ const FIELDS: &[Field] = &[
     real("dem.k_t", "dem.k_t={}"),
     real("dem.gamma_t", "dem.gamma_t={}"),
     real("dem.dt", "dem.dt={}"),
+    real("dem.steps_per_contact", "dem.steps_per_contact={}"),
     real("dem.min_steps_per_contact", "dem.min_steps_per_contact={}"),
     real("dem.sleeping.speed", "dem.sleeping.speed={}"),
     real("dem.sleeping.time", "dem.sleeping.time={}"),

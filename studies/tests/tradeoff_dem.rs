@@ -8,8 +8,8 @@
 //!    and the contact time second order. Tolerances: ±0.15 on the order between t_c/80 and
 //!    t_c/160 (averaged over 32 touch phases), except Hertz's damped restitution, whose O(Δt^1.5)
 //!    part from its √δ stiffness at touch still lifts the observed order to 1.2 there: [0.9, 1.35].
-//! 2. The scene check refuses Δt2 above t_c/20 and says the bound.
-//! 3. A hexagonal bed of the smallest grains settles at t_c/20 (its kinetic energy stays tiny), and
+//! 2. The scene check refuses Δt2 above t_c/5 (the refusal, DESIGN section 3) and says the bound.
+//! 3. A hexagonal bed of the smallest grains settles at t_c/20 and at the refusal t_c/5 (its kinetic energy stays tiny), and
 //!    at t_c/2, past the stability limit of its stiffest mode, the overlap explodes and the run
 //!    stops with the DEM's blow-up error, which names the step bound and the fix.
 //!
@@ -61,12 +61,12 @@ fn damped_collisions_converge_at_first_order_and_elastic_ones_faster() {
 }
 
 #[test]
-fn the_check_refuses_a_step_past_t_c_over_20_and_a_bed_past_the_limit_stops_with_the_fix() {
+fn the_check_refuses_a_step_past_t_c_over_5_and_a_bed_past_the_limit_stops_with_the_fix() {
     let params = Scene::default().validate().unwrap();
     let ctx = Context::new(&params, true);
     let c = Collision::new(&ctx, Law::Linear, None).unwrap();
     let bound = c.params.dt_bound();
-    assert!((bound - c.contact_time / 20.0).abs() < 1e-12 * bound);
+    assert!((bound - c.contact_time / 5.0).abs() < 1e-12 * bound);
     assert!(c.refusal(0.99 * bound).is_none());
     let msg = c.refusal(1.01 * bound).expect("refused");
     assert!(
@@ -75,11 +75,14 @@ fn the_check_refuses_a_step_past_t_c_over_20_and_a_bed_past_the_limit_stops_with
     );
 
     let bed = SettlingBed::new(&ctx, Law::Linear, 20, 5).unwrap();
-    let settled = bed.settle(bed.contact_time / 20.0).unwrap();
-    assert!(
-        settled < 1e-3,
-        "kinetic energy per grain {settled} m g D at t_c/20"
-    );
+    // The refusal keeps a margin: the bed still settles at the largest accepted step.
+    for n in [20.0, 5.0] {
+        let settled = bed.settle(bed.contact_time / n).unwrap();
+        assert!(
+            settled < 1e-3,
+            "kinetic energy per grain {settled} m g D at t_c/{n}"
+        );
+    }
     let err = bed.settle(bed.contact_time / 2.0).unwrap_err();
     assert!(
         matches!(
@@ -92,8 +95,12 @@ fn the_check_refuses_a_step_past_t_c_over_20_and_a_bed_past_the_limit_stops_with
 }
 
 #[test]
-fn the_stage_circles_linear_at_t_c_over_20_and_marks_the_refused_steps() {
+fn the_stage_circles_linear_at_the_default_step_and_marks_the_refused_steps() {
     let params = Scene::default().validate().unwrap();
+    let (default, refusal) = (
+        1.0 / params.dem.config().steps_per_contact,
+        1.0 / params.dem.config().min_steps_per_contact,
+    );
     let report = studies::tradeoff::run_stage(
         studies::tradeoff::StageName::Dem,
         &Context::new(&params, true),
@@ -108,11 +115,11 @@ fn the_stage_circles_linear_at_t_c_over_20_and_marks_the_refused_steps() {
         assert_eq!(d.len(), 1);
         assert_eq!(
             (d[0].method.as_str(), d[0].setting),
-            (Law::Linear.label(), 1.0 / 20.0)
+            (Law::Linear.label(), default)
         );
         for p in report.points.iter().filter(|p| p.error_measure == measure) {
-            // Exactly the steps past t_c/20 are refused by the scene check.
-            assert_eq!(p.is_failed(), p.setting > 1.0 / 20.0 + 1e-12, "{p:?}");
+            // Exactly the steps past the refusal are refused by the scene check.
+            assert_eq!(p.is_failed(), p.setting > refusal * (1.0 + 1e-12), "{p:?}");
         }
     }
     assert!(

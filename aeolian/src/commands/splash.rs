@@ -147,7 +147,7 @@ pub fn run(args: &SplashArgs, quiet: bool) -> Result<()> {
     )?;
     let b = &results.bed;
     let sqrt_gd = (9.8 * b.mean_diameter).sqrt();
-    let mut warnings = Vec::new();
+    let mut warnings: Vec<String> = params.dem.step_warning().into_iter().collect();
     for c in &results.conditions {
         if c.rebound.mean == 0.0 {
             warnings.push(format!(

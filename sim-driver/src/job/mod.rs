@@ -371,6 +371,9 @@ pub fn drive(
     if let Some(warning) = soft_spring_warning(params, sim.counters().worst_overlap_ratio) {
         state.warnings.push(warning);
     }
+    if let Some(warning) = params.dem.step_warning() {
+        state.warnings.push(warning);
+    }
     if let Some(warning) = sim
         .bed()
         .splash_coverage()

@@ -156,7 +156,9 @@ impl SceneParams {
                 "dem: contact step dt2",
                 [dt2, dt2_bound],
                 format!(
-                    "{dt2:.4e} s (bound t_c/{} = {dt2_bound:.4e} s)",
+                    "{dt2:.4e} s = t_c/{:.1} (accuracy budget t_c/{}; refused above t_c/{} = {dt2_bound:.4e} s)",
+                    t_c / dt2,
+                    dem::ACCURACY_STEPS,
                     self.scene.dem.min_steps_per_contact
                 ),
             ),

@@ -22,14 +22,15 @@
 //!
 //! # Where the step fails
 //!
-//! The scene check refuses `Δt2 > t_c/20` with the bound (DESIGN sections 3 and 11; the collision
+//! The scene check refuses `Δt2 > t_c/5` with the bound (DESIGN sections 3 and 11; the collision
 //! points past it are built with `with_dt_unchecked`). The stability map is a bed: a hexagonal
 //! packing of the smallest grains, released under gravity at exact tangency, stepped for
 //! [`BED_CONTACT_TIMES`] contact times; it settles (its kinetic energy decays) while the step is
 //! stable, and past the stability limit of velocity Verlet on the bed's stiffest mode its energy
 //! grows until the overlap passes half a radius and the run stops with the blow-up error, which
-//! names the grains, the step and the fix. The map draws the enforced bound `t_c/20` and the
-//! `t_c/10` where DESIGN section 11 places the failure.
+//! names the grains, the step and the fix. The map draws the accuracy budget `t_c/10` (1 % on
+//! the restitution and the contact time; a step past it runs with a warning) and the refusal
+//! `t_c/5` (the bed's blow-up near `t_c/2.3`, with a margin of two).
 
 use anyhow::{Context as _, Result};
 use dem::{
@@ -113,7 +114,7 @@ pub fn config(ctx: &Context<'_>, law: Law, gravity: bool) -> DemConfig {
 pub struct Collision {
     /// The law.
     pub law: Law,
-    /// Validated parameters at the default step (t_c/20).
+    /// Validated parameters at the scene's default step.
     pub params: DemParams,
     /// Grain radius [m].
     pub radius: f64,
@@ -330,7 +331,8 @@ fn run_here(ctx: &Context<'_>) -> Result<StageReport> {
         NormalLawConfig::Linear => Law::Linear,
         NormalLawConfig::Hertz(_) => Law::Hertz,
     };
-    // The scene's step as a fraction of its contact time (t_c/20 unless it sets dt).
+    // The scene's step as a fraction of its contact time (t_c/dem.steps_per_contact unless it
+    // sets dt).
     let default_divisor = ctx.params.dem.contact_time() / ctx.params.dem.dt();
     // The scene's damped laws, and both without damping: the dashpot acts on the half-step
     // velocity (as LAMMPS's nve/sphere), which makes a damped collision first order in the step
@@ -344,10 +346,11 @@ fn run_here(ctx: &Context<'_>) -> Result<StageReport> {
     for (law, restitution, label) in variants {
         let c = Collision::new(ctx, law, restitution)?;
         report.notes.push(format!(
-            "{label}: two {:.0} µm grains at {IMPACT_SPEED} m/s, e_n = {}, t_c = {:.4e} s; scene check bound t_c/20 = {:.4e} s",
+            "{label}: two {:.0} µm grains at {IMPACT_SPEED} m/s, e_n = {}, t_c = {:.4e} s; scene check bound t_c/{} = {:.4e} s",
             2e6 * c.radius,
             c.restitution,
             c.contact_time,
+            c.params.config().min_steps_per_contact,
             c.params.dt_bound()
         ));
         for &n in &super::with_setting(collision_divisors(ctx.quick), default_divisor) {
@@ -428,8 +431,17 @@ fn run_here(ctx: &Context<'_>) -> Result<StageReport> {
     }
     let bounds = || {
         vec![
-            (1.0 / 20.0, "enforced bound t_c/20".to_string()),
-            (1.0 / 10.0, "DESIGN: fails near t_c/10".to_string()),
+            (
+                1.0 / dem::ACCURACY_STEPS,
+                format!("accuracy budget t_c/{}", dem::ACCURACY_STEPS),
+            ),
+            (
+                1.0 / ctx.params.dem.config().min_steps_per_contact,
+                format!(
+                    "refused above t_c/{}",
+                    ctx.params.dem.config().min_steps_per_contact
+                ),
+            ),
         ]
     };
     report.charts = vec![

@@ -38,6 +38,7 @@ pub mod dem;
 pub mod field;
 pub mod flight;
 pub mod run;
+pub mod stiffness;
 pub mod wind;
 
 use std::time::Instant;
@@ -64,6 +65,9 @@ pub enum StageName {
     /// The bed model: the DEM bed against the splash bed (table, fitted, Kok & Renno 2009), in
     /// flux, q/m, field and saltation height, with error bars.
     BedModel,
+    /// The DEM's stiffness `k_n` and step `Δt2`: what they change in the splash and the coupled
+    /// run, against a stiff, fine reference, with error bars.
+    Stiffness,
 }
 
 impl StageName {
@@ -77,6 +81,7 @@ impl StageName {
             Self::Dem,
             Self::Run,
             Self::BedModel,
+            Self::Stiffness,
         ]
     }
 
@@ -98,6 +103,7 @@ impl StageName {
             Self::Dem => "dem",
             Self::Run => "run",
             Self::BedModel => "bed-model",
+            Self::Stiffness => "stiffness",
         }
     }
 }
@@ -119,6 +125,7 @@ pub fn run_stage(stage: StageName, ctx: &Context<'_>) -> Result<StageReport> {
         StageName::Dem => dem::measure_stage(ctx)?,
         StageName::Run => run::measure_stage(ctx)?,
         StageName::BedModel => bed_model::measure_stage(ctx)?,
+        StageName::Stiffness => stiffness::measure_stage(ctx)?,
     };
     report.stage = stage.as_str();
     Ok(report)

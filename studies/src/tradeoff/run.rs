@@ -370,6 +370,8 @@ pub struct RunResult {
     pub means: [f64; 3],
     /// E-folding height of the window's mean horizontal flux profile [m] (`None`: no flux).
     pub e_folding: Option<f64>,
+    /// The largest overlap any contact reached, as a fraction of the sum of radii.
+    pub worst_overlap_ratio: f64,
 }
 
 impl RunResult {
@@ -413,6 +415,7 @@ pub fn simulate(params: &SceneParams, strip: &Strip) -> Result<RunResult> {
         lift_offs: c.lift_offs,
         means: window_means(&rows, strip.window_start),
         e_folding,
+        worst_overlap_ratio: c.worst_overlap_ratio,
         rows,
     })
 }

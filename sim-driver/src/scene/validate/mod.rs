@@ -411,7 +411,7 @@ impl SceneParams {
         let dt2_origin = match (scene.dem.dt, &scene.dem.normal_law) {
             (Some(_), _) => "as set".to_string(),
             (None, law) => format!(
-                "t_c/dem.min_steps_per_contact of the lightest pair, from grains.density, grains.size and {}",
+                "t_c/dem.steps_per_contact of the lightest pair, from grains.density, grains.size and {}",
                 match law {
                     dem::NormalLawConfig::Linear => "dem.k_n",
                     dem::NormalLawConfig::Hertz(_) => "dem.normal_law",
