@@ -11,6 +11,8 @@ use std::process::Command;
 use sim_driver::saltation::Simulation;
 use sim_driver::scene::SceneParams;
 use sim_driver::scene::SceneSource;
+use sim_driver::{CheckpointError, Error};
+use splash::TableError;
 
 /// A small table's grid: 2 speeds × 2 angles × 2 shots on a 1 cm strip (a few seconds).
 const SMALL_TABLE: &[&str] = &[
@@ -33,6 +35,17 @@ fn params(extra: &[&str]) -> SceneParams {
     }
     .params()
     .unwrap()
+}
+
+/// The error and its causes on one line, `outer: inner`, as the binary prints them (one per line).
+fn chain(e: &Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = std::error::Error::source(e);
+    while let Some(c) = cause {
+        text.push_str(&format!(": {c}"));
+        cause = c.source();
+    }
+    text
 }
 
 fn small_table(dir: &Path) -> std::path::PathBuf {
@@ -65,41 +78,71 @@ fn a_table_is_read_back_and_refused_for_another_sand_or_when_damaged() {
         }
     }
 
-    // Another stiffness: refused, naming the section that differs.
+    // Another stiffness: refused, naming the section that differs; the error is the table
+    // variant, naming the file, with the splash crate's reason as its cause.
     let other = params(&[&table_set, "dem.k_n=1000"]);
-    let e = format!(
-        "{:#}",
-        sim_driver::splash_table::read(&other, &path).unwrap_err()
-    );
-    assert!(e.contains("another scene") && e.contains("dem ="), "{e}");
-    // Another sand: refused, naming it.
+    match sim_driver::splash_table::read(&other, &path).unwrap_err() {
+        Error::TableRefused {
+            path: file,
+            source: TableError::OtherScene(differences),
+        } => {
+            assert_eq!(file, path);
+            assert!(
+                differences.iter().any(|d| d.starts_with("dem =")),
+                "{differences:?}"
+            );
+        }
+        other => panic!("not a refused table: {other}"),
+    }
+    // Another sand: refused, naming it (in the message chain, as the binary prints it).
     let other = params(&[&table_set, "grains.density=1500"]);
-    let e = format!(
-        "{:#}",
-        sim_driver::splash_table::read(&other, &path).unwrap_err()
+    let e = chain(&sim_driver::splash_table::read(&other, &path).unwrap_err());
+    assert!(
+        e.contains("another scene") && e.contains("grains.density"),
+        "{e}"
     );
-    assert!(e.contains("grains.density"), "{e}");
 
     // Truncated, and one number altered: refused with the reason, never drawn from.
     let bytes = std::fs::read(&path).unwrap();
     let cut = dir.path().join("cut.json");
     std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
-    let e = format!(
-        "{:#}",
-        sim_driver::splash_table::read(&p, &cut).unwrap_err()
+    let e = sim_driver::splash_table::read(&p, &cut).unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            Error::TableRefused {
+                source: TableError::Unreadable(_),
+                ..
+            }
+        ),
+        "{e:?}"
     );
-    assert!(e.contains("truncated"), "{e}");
+    assert!(chain(&e).contains("truncated"), "{}", chain(&e));
     let text = String::from_utf8(bytes).unwrap();
     let at = text.find("\"radius\": ").unwrap() + 12;
     let mut altered = text.clone();
     altered.replace_range(at..at + 1, if &text[at..at + 1] == "1" { "2" } else { "1" });
     let bad = dir.path().join("altered.json");
     std::fs::write(&bad, altered).unwrap();
-    let e = format!(
-        "{:#}",
-        sim_driver::splash_table::read(&p, &bad).unwrap_err()
+    let e = sim_driver::splash_table::read(&p, &bad).unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            Error::TableRefused {
+                source: TableError::Checksum { .. },
+                ..
+            }
+        ),
+        "{e:?}"
     );
-    assert!(e.contains("checksum"), "{e}");
+    assert!(chain(&e).contains("checksum"), "{}", chain(&e));
+    // A table that is not there: named, and never measured in its place.
+    let missing = dir.path().join("missing.json");
+    let set_missing = format!("bed.splash.table=\"{}\"", missing.display());
+    match sim_driver::splash_table::load_or_measure(&params(&[&set_missing]), &|_, _| {}) {
+        Err(Error::TableMissing { path }) => assert_eq!(path, missing),
+        other => panic!("not a missing table: {:?}", other.map(|(_, p)| p)),
+    }
 
     // And through the command: an error naming the field, no output written.
     let out = dir.path().join("run");
@@ -240,7 +283,15 @@ fn a_splash_run_resumes_bit_for_bit() {
     let e = Simulation::from_state(&other, serde_json::from_str(&saved).unwrap())
         .err()
         .unwrap();
-    assert!(format!("{e:#}").contains("splash function"), "{e:#}");
+    assert!(
+        matches!(
+            &e,
+            Error::Checkpoint(CheckpointError::SplashFunction { saved, scene })
+                if saved != scene && scene == "kok-renno-2009"
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("splash function"), "{e}");
 }
 
 fn run_with_cache(cache: &Path, out: &Path, extra: &[&str]) -> serde_json::Value {

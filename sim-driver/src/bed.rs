@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use anyhow::{Context, Result};
 use bed_gen::analysis::{self, CONTACT_TOLERANCE, Coordination};
 use bed_gen::{Bed, BedGenerator};
 use glam::DVec2;
 
+use crate::Result;
 use crate::io::lammps::{self, LammpsData};
 use crate::scene::{MAX_GRAINS, SceneError, SceneParams};
 
@@ -197,9 +197,7 @@ pub fn build(params: &SceneParams, progress: &mut dyn FnMut(usize)) -> Result<Be
             (bed, Some(grains))
         }
         None => (
-            generator(params)
-                .generate(&params.bed, params.seed, progress)
-                .context("bed generation failed")?,
+            generator(params).generate(&params.bed, params.seed, progress)?,
             None,
         ),
     };

@@ -22,6 +22,7 @@
 
 pub mod bed;
 pub mod bed_model;
+pub mod error;
 pub mod flight;
 pub mod io;
 pub mod job;
@@ -32,3 +33,5 @@ pub mod scene;
 pub mod splash_shot;
 pub mod splash_table;
 pub mod vtk;
+
+pub use error::{CheckpointError, CheckpointProblem, Error, Result, Stage};

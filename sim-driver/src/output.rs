@@ -7,7 +7,7 @@ use std::fs::{self, File};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use crate::{Error, Result};
 
 /// An output folder.
 #[derive(Clone, Debug)]
@@ -19,8 +19,7 @@ impl OutDir {
     /// Creates the folder (and its parents) if needed, and checks that it can be written.
     pub fn create(path: impl Into<PathBuf>) -> Result<Self> {
         let path = path.into();
-        fs::create_dir_all(&path)
-            .with_context(|| format!("cannot create the output folder {}", path.display()))?;
+        fs::create_dir_all(&path).map_err(Error::io("create the output folder", &path))?;
         // A probe of its own: the tasks of a Slurm array (and the threads of a sweep) open the same
         // folder at once, and a shared probe name let one remove another's (a failed task, seen).
         static PROBES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
@@ -31,7 +30,7 @@ impl OutDir {
         ));
         File::create_new(&probe)
             .and_then(|_| fs::remove_file(&probe))
-            .with_context(|| format!("cannot write in the output folder {}", path.display()))?;
+            .map_err(Error::io("write in the output folder", &path))?;
         Ok(Self { path })
     }
 
@@ -54,22 +53,21 @@ impl OutDir {
     pub fn write_with(
         &self,
         name: &str,
-        write: impl FnOnce(&mut dyn Write) -> Result<()>,
+        write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
     ) -> Result<PathBuf> {
         write_atomic(&self.file(name), write)
     }
 
     /// Writes `name` atomically from bytes.
     pub fn write_bytes(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
-        self.write_with(name, |w| Ok(w.write_all(bytes)?))
+        self.write_with(name, |w| w.write_all(bytes))
     }
 
     /// Writes `value` as pretty JSON to `name`, atomically.
     pub fn write_json(&self, name: &str, value: &serde_json::Value) -> Result<PathBuf> {
         self.write_with(name, |w| {
             serde_json::to_writer_pretty(&mut *w, value)?;
-            w.write_all(b"\n")?;
-            Ok(())
+            w.write_all(b"\n")
         })
     }
 
@@ -78,7 +76,7 @@ impl OutDir {
         &self,
         name: &str,
         header: &[&str],
-        rows: impl FnOnce(&mut csv::Writer<&mut dyn Write>) -> Result<()>,
+        rows: impl FnOnce(&mut csv::Writer<&mut dyn Write>) -> csv::Result<()>,
     ) -> Result<PathBuf> {
         self.write_with(name, |w| {
             let mut writer = csv::Writer::from_writer(w);
@@ -90,10 +88,12 @@ impl OutDir {
     }
 }
 
-/// Writes `path` through a temporary file in the same folder and renames it into place.
+/// Writes `path` through a temporary file in the same folder and renames it into place. What
+/// `write` writes is I/O only (a CSV or JSON writer's errors convert to `std::io::Error`), so a
+/// failure is an [`Error::Io`] on `path`, whatever step of the write it was.
 pub fn write_atomic(
     path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> Result<()>,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<PathBuf> {
     let folder = path
         .parent()
@@ -101,24 +101,23 @@ pub fn write_atomic(
         .unwrap_or(Path::new("."));
     let name = path
         .file_name()
-        .context("an output path needs a file name")?
+        .ok_or_else(|| Error::NoFileName {
+            path: path.to_path_buf(),
+        })?
         .to_string_lossy();
     let temporary = folder.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| -> Result<()> {
-        let file = File::create(&temporary)
-            .with_context(|| format!("cannot create {}", temporary.display()))?;
+    let result = (|| -> std::io::Result<()> {
+        let file = File::create(&temporary)?;
         let mut out = BufWriter::new(file);
         write(&mut out)?;
         let file = out.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        Ok(())
+        file.sync_all()
     })();
     if let Err(e) = result {
         let _ = fs::remove_file(&temporary);
-        return Err(e.context(format!("cannot write {}", path.display())));
+        return Err(Error::io("write", path)(e));
     }
-    fs::rename(&temporary, path)
-        .with_context(|| format!("cannot move {} into place", path.display()))?;
+    fs::rename(&temporary, path).map_err(Error::io("rename the temporary file to", path))?;
     Ok(path.to_path_buf())
 }
 
@@ -151,7 +150,7 @@ mod tests {
         let out = OutDir::create(dir.path()).unwrap();
         let err = out.write_with("data.csv", |w| {
             w.write_all(b"half a line")?;
-            anyhow::bail!("interrupted")
+            Err(std::io::Error::other("interrupted"))
         });
         assert!(err.is_err());
         let left: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();

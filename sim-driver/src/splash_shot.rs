@@ -31,7 +31,6 @@
 //!    15 ms is long enough for a grain ejected at the slowest speed that can clear one diameter
 //!    (√(2 g D̄) ≈ 0.07 m/s for 250 µm) to do so, and for the rebounding grain to clear it.
 
-use anyhow::{Context, Result, bail};
 use bed_gen::Bed;
 use dem::{AdvanceMode, Grain, World, WorldState};
 use glam::DVec2;
@@ -39,6 +38,7 @@ use serde::Serialize;
 
 use crate::bed_model::{DemBed, Start};
 use crate::scene::SceneParams;
+use crate::{Error, Result};
 
 /// How long the bed settles under gravity before the first shot [s] (see the module docs).
 pub const SETTLE_TIME: f64 = 1e-3;
@@ -99,7 +99,7 @@ pub fn settle(params: &SceneParams) -> Result<SettledBed> {
     let steps = (SETTLE_TIME / params.dem.dt()).ceil() as u64;
     // Brute force, every grain awake: the bed takes its weight.
     let sleeping = params.dem.config().sleeping.enabled;
-    let rep = world.run(steps).context("settling the bed")?;
+    let rep = world.run(steps).map_err(Error::Settle)?;
     let mut settled = Bed::new(bed.length);
     for (p, r) in world.positions().iter().zip(world.radii()) {
         settled.push(*p, *r);
@@ -142,10 +142,12 @@ fn launch(
     let w = v * s;
     let disc = w * w - 2.0 * g * h;
     if disc < 0.0 {
-        bail!(
-            "--speed {v} --angle {angle}: the vertical impact speed v sin θ = {w:.3e} m/s is less than \
-             a grain falling from above the bed ({h:.2e} m up) already has: raise --speed or --angle"
-        );
+        return Err(Error::ImpactTooSlow {
+            speed: v,
+            angle,
+            vertical: w,
+            height: h,
+        });
     }
     let t = (w - disc.sqrt()) / g;
     let v_imp = DVec2::new(v * c, -w);
@@ -202,7 +204,7 @@ pub fn fire_recorded(
     let gravity = params.dem.gravity();
     let g = -gravity.y;
     if !(g > 0.0 && gravity.x == 0.0) {
-        bail!("aeolian splash needs gravity along −y (dem.gravity = {gravity})");
+        return Err(Error::SplashGravity { gravity });
     }
     let length = params.bed.length;
     let y0 = bed.top + r + 0.5 * d;
@@ -251,8 +253,12 @@ pub fn fire_recorded(
     loop {
         let rep = world
             .advance(dt1, &external, AdvanceMode::MultiRate)
-            .with_context(|| {
-                format!("shot {shot} (speed {speed} m/s, angle {angle}°, x = {x:.6} m)")
+            .map_err(|source| Error::Shot {
+                shot,
+                speed,
+                angle,
+                x,
+                source: Box::new(source),
             })?;
         particle_steps += rep.particle_steps;
         for i in world.free_grains().to_vec() {
@@ -318,9 +324,7 @@ pub fn fire_recorded(
         }
         match t_first {
             Some(t0) if t - t0 >= WINDOW => break,
-            None if t > t_max => bail!(
-                "shot {shot}: the grain fired at x = {x:.6} m never reached the bed within {t_max:.3} s"
-            ),
+            None if t > t_max => return Err(Error::ShotMissed { shot, x, t_max }),
             _ => {}
         }
     }

@@ -32,7 +32,6 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -40,6 +39,7 @@ use splash::{KokRenno, KokRennoParams, SplashFunction, SplashTable, TableResampl
 
 use crate::scene::{SceneParams, SplashSource};
 use crate::splash_shot::{Approach, SettledBed, Shot, fire_recorded, settle};
+use crate::{Error, Result};
 
 /// A stream of the scene seed for the table's shots.
 const TABLE_STREAM: u64 = 0x7ab1_e5b1_a500_0001;
@@ -95,10 +95,7 @@ pub fn cache_dir() -> Result<PathBuf> {
     if let Some(p) = var("HOME") {
         return Ok(p.join(".cache").join("aeolian"));
     }
-    bail!(
-        "no cache folder for the splash table: set AEOLIAN_CACHE (or HOME), or give \
-         bed.splash.table a file made by `aeolian splash --table`"
-    )
+    Err(Error::NoCacheFolder)
 }
 
 /// The cache file of the scene's table.
@@ -118,9 +115,7 @@ fn strip_params(params: &SceneParams) -> Result<SceneParams> {
         scene.domain.length = params.bed_model.splash.strip;
         scene.domain.grain_count = None;
     }
-    scene
-        .validate()
-        .context("the splash table's strip of the scene's bed")
+    scene.validate().map_err(Error::TableStrip)
 }
 
 /// Measures the scene's table; `progress(done, total)` after each shot.
@@ -169,25 +164,26 @@ pub fn measure(
 /// Writes `table` to `path` (temporary name, then rename).
 pub fn write(table: &SplashTable, path: &Path) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(Error::io("create the folder", dir))?;
     }
     let tmp = path.with_extension(format!("json.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, table.to_json())
-        .with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    std::fs::write(&tmp, table.to_json()).map_err(Error::io("write", &tmp))?;
+    std::fs::rename(&tmp, path).map_err(Error::io("write", path))?;
     Ok(())
 }
 
 /// Reads the table at `path` and checks it is for this scene.
 pub fn read(params: &SceneParams, path: &Path) -> Result<SplashTable> {
-    let bytes = std::fs::read(path)
-        .with_context(|| format!("bed.splash.table: cannot read {}", path.display()))?;
-    let table = SplashTable::from_json(&bytes)
-        .with_context(|| format!("bed.splash.table = {}", path.display()))?;
-    table
-        .check_key(&key(params))
-        .with_context(|| format!("bed.splash.table = {}", path.display()))?;
+    let bytes = std::fs::read(path).map_err(|source| Error::TableUnreadable {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let refused = |source| Error::TableRefused {
+        path: path.to_path_buf(),
+        source,
+    };
+    let table = SplashTable::from_json(&bytes).map_err(refused)?;
+    table.check_key(&key(params)).map_err(refused)?;
     Ok(table)
 }
 
@@ -213,11 +209,7 @@ pub fn load_or_measure(
         return Ok((read(params, &path)?, path));
     }
     if params.bed_model.splash.table.is_some() {
-        bail!(
-            "bed.splash.table = {}: no such file (make one with `aeolian splash --table`, or leave \
-             bed.splash.table unset to measure one into the cache)",
-            path.display()
-        );
+        return Err(Error::TableMissing { path });
     }
     tracing::info!(path = %path.display(), "measuring the splash table for this scene (first use)");
     let table = measure(params, progress)?;

@@ -99,12 +99,7 @@ fn set_values_are_relative_to_the_working_directory() {
     );
     assert!(ok.params().is_ok());
     let relative = args(&scene, &["domain.bed_from=\"beds/small.data\""]);
-    match relative
-        .params()
-        .unwrap_err()
-        .downcast::<SceneError>()
-        .unwrap()
-    {
+    match relative.params().unwrap_err() {
         SceneError::Invalid { path, value, .. } => {
             assert_eq!(path, "domain.bed_from");
             assert_eq!(value, "beds/small.data");
@@ -122,12 +117,7 @@ fn a_scene_that_does_not_match_the_file_is_refused() {
         ("grains.density=2500", "grains.density", "line 11"),
     ];
     for (set, field, words) in cases {
-        match args(&scene, &[set])
-            .params()
-            .unwrap_err()
-            .downcast::<SceneError>()
-            .unwrap()
-        {
+        match args(&scene, &[set]).params().unwrap_err() {
             SceneError::Invalid { path, reason, .. } => {
                 assert_eq!(path, field);
                 assert!(reason.contains(words), "{reason}");

@@ -363,7 +363,7 @@ fn problem(field: &Field, value: &str) -> Option<String> {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         args.params()
             .map(|p| p.derived())
-            .map_err(|e| format!("{e:#}"))
+            .map_err(|e| e.to_string())
     }));
     judge(field, &format!("--set {}", set.join(" --set ")), outcome)
 }
@@ -596,7 +596,7 @@ fn any_two_values_are_refused_by_name_or_derive_finite_numbers() {
                 let outcome = catch_unwind(AssertUnwindSafe(|| {
                     args.params()
                         .map(|p| p.derived())
-                        .map_err(|e| format!("{e:#}"))
+                        .map_err(|e| e.to_string())
                 }));
                 let p = match outcome {
                     Ok(Err(m)) if names(&m, &a) || names(&m, &b) => None,

@@ -19,11 +19,13 @@
 
 use std::time::Instant;
 
-use anyhow::Result;
 use sim_driver::saltation::Simulation;
 use sim_driver::saltation::executor::Executor;
 use sim_driver::scene::SceneSource;
 use studies::tradeoff::run::{Method, Row, Strip, params_for, window_means};
+
+/// Any error, printed by `main` (an example needs no error type of its own).
+type Result<T> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
 fn arg(args: &[String], name: &str, default: &str) -> String {
     args.iter()

@@ -10,11 +10,13 @@
 //! `validation`: restitution, rebound angle and ejecta against impact angle and speed, against
 //! Beladjine et al. (2007); writes `docs/img/splash_*.svg` and prints the tables.
 
-use anyhow::Result;
 use sim_driver::scene::SceneSource;
 use studies::plot::{self, Chart, Series};
 use studies::splash::{self, Condition, SplashOptions};
 use studies::splash::{BELADJINE_A, BELADJINE_B};
+
+/// Any error, printed by `main` (an example needs no error type of its own).
+type Result<T> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
 /// Beladjine et al. (2007), 6 mm PVC beads on a 3D packing at 26 m/s, as tabulated from their
 /// figures: impact angle [°], restitution e, rebound angle [°], ejected beads.
@@ -58,7 +60,7 @@ const DEFAULT_GRID: [[f64; 4]; 12] = [
     [3e-2, 5e-4, 1e-1, 1e-3],
 ];
 
-fn run(set: &[String], options: &SplashOptions) -> Result<splash::SplashResults> {
+fn run(set: &[String], options: &SplashOptions) -> studies::Result<splash::SplashResults> {
     let args = SceneSource {
         set: set.to_vec(),
         ..SceneSource::default()
@@ -413,7 +415,7 @@ fn main() -> Result<()> {
                 plot::render(&[nej, nej_angle], 2, (1400, 520))?,
             )?;
         }
-        other => anyhow::bail!("unknown mode {other}: sleeping or validation"),
+        other => return Err(format!("unknown mode {other}: sleeping or validation").into()),
     }
     Ok(())
 }

@@ -18,7 +18,7 @@
 //! numbers here. The computation ([`compute`]) is separate from the files ([`write`]) so that it
 //! can be called and tested without the binary; the command's arguments are the binary's.
 
-use anyhow::{Result, bail};
+use crate::{Error, Result};
 use charging::experiment::{
     SingleCollision, experiment_impact, multi_collision, pd0_vs_rh, rh_grid, single_collision_vs_rh,
 };
@@ -139,9 +139,12 @@ pub fn compute(params: &SceneParams, options: &ChargeOptions) -> Result<ChargeRe
     let (rh_lo, rh_hi) = (RH_MIN.max(lo), RH_MAX.min(hi));
     let grid = rh_grid(rh_lo, rh_hi, options.rh_step);
     if grid.is_empty() {
-        bail!(
-            "charging.isotherm covers RH [{lo}, {hi}] %, which leaves no humidity of the grid [{RH_MIN}, {RH_MAX}] % to tabulate"
-        );
+        return Err(Error::NoHumidity {
+            lo,
+            hi,
+            min: RH_MIN,
+            max: RH_MAX,
+        });
     }
     let mut warnings = Vec::new();
     if rh_lo > RH_MIN || rh_hi < RH_MAX {
@@ -153,7 +156,10 @@ pub fn compute(params: &SceneParams, options: &ChargeOptions) -> Result<ChargeRe
     let pd0 = pd0_vs_rh(p, &grid)?;
     let single = single_collision_vs_rh(p, &grid, sphere, options.speed)?;
     let pair = experiment_impact(p, sphere, sphere, options.speed);
-    let single_at_scene_rh = p.model().first_collision_charge(&pair)?;
+    let single_at_scene_rh = p
+        .model()
+        .first_collision_charge(&pair)
+        .map_err(charging::ChargingError::from)?;
     let (mut rows, counters) =
         multi_collision(p, sphere, bed_grain, options.speed, options.collisions)?;
     rows.retain(|r| r.n > 0);

@@ -11,7 +11,10 @@
 //! thin layer of arguments over them; benches and tests reuse the reference problems directly.
 
 pub mod charge;
+pub mod error;
 pub mod plot;
 pub mod splash;
 pub mod sweep;
 pub mod tradeoff;
+
+pub use error::{Error, Result};

@@ -39,7 +39,7 @@
 
 use std::time::Instant;
 
-use anyhow::Result;
+use crate::Result;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -170,7 +170,7 @@ pub fn compute(params: &SceneParams, options: &SplashOptions) -> Result<SplashRe
     let shots: Vec<Shot> = jobs
         .par_iter()
         .map(|&(speed, angle, shot, x)| fire(params, &bed, speed, angle, x, shot))
-        .collect::<Result<_>>()?;
+        .collect::<sim_driver::Result<_>>()?;
     let per = options.repeat as usize;
     let conditions = shots
         .chunks(per)

@@ -42,16 +42,16 @@ impl SceneArgs {
 
     /// Loads, overrides and validates the scene. Nothing is written before this succeeds.
     pub fn params(&self) -> Result<SceneParams> {
-        self.source().params()
+        Ok(self.source().params()?)
     }
 
     /// The output folder of `command`, created.
     pub fn out_dir(&self, command: &str) -> Result<OutDir> {
-        OutDir::create(
+        Ok(OutDir::create(
             self.out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("out").join(command)),
-        )
+        )?)
     }
 }
 

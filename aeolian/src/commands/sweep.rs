@@ -156,7 +156,7 @@ fn plan_new(args: &SweepArgs) -> Result<Sweep> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join("sweep"));
     let planned = studies::sweep::create(&dir, plan, points, &heights)?;
-    Sweep::open(planned.dir.path())
+    Ok(Sweep::open(planned.dir.path())?)
 }
 
 /// Runs point `index` only (finished: nothing to do).
@@ -218,7 +218,7 @@ fn run_all(sweep: &Sweep, quiet: bool, stop_at: Option<f64>) -> Result<()> {
             if interrupted() {
                 return (p.index, Err(anyhow::anyhow!("not started: interrupted")));
             }
-            let end = point::run_point(sweep, p, &Silent, stop_at);
+            let end = point::run_point(sweep, p, &Silent, stop_at).map_err(anyhow::Error::from);
             bar.inc(1);
             (p.index, end)
         })

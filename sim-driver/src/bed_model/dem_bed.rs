@@ -2,7 +2,6 @@
 //! contact mechanics, with sleeping and multi-rate stepping. The one place that builds a
 //! [`dem::World`] from a scene's bed.
 
-use anyhow::{Context, Result};
 use dem::{AdvanceMode, Grain, Motion, Partner, World};
 use glam::DVec2;
 
@@ -11,6 +10,7 @@ use super::{
 };
 use crate::bed::BedReport;
 use crate::scene::SceneParams;
+use crate::{CheckpointError, Error, Result};
 
 /// How the bed's grains start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,7 +52,7 @@ impl DemBed {
                     .zip(&bed.radii)
                     .map(|(c, r)| Grain::at_rest(*c, *r)),
             )
-            .context("the bed does not fit the DEM")?;
+            .map_err(Error::BedDoesNotFit)?;
         let sleeping = params.dem.config().sleeping.enabled;
         if start == Start::Run {
             for i in 0..world.len() {
@@ -65,7 +65,11 @@ impl DemBed {
             for i in 0..n {
                 world
                     .set_grain_size(i, bed.radii[i], Some(imported.densities[i]))
-                    .with_context(|| format!("grain {i} of {}", imported.source.display()))?;
+                    .map_err(|source| Error::ImportedGrain {
+                        grain: i,
+                        file: imported.source.clone(),
+                        source,
+                    })?;
             }
             if start == Start::Settle || !sleeping {
                 for i in 0..n {
@@ -80,8 +84,7 @@ impl DemBed {
 
     /// A saved DEM bed of the scene `params`.
     pub fn from_state(params: &SceneParams, state: dem::WorldState) -> Result<Self> {
-        let world =
-            World::from_state(params.dem.clone(), state).context("the checkpoint's DEM world")?;
+        let world = World::from_state(params.dem.clone(), state).map_err(CheckpointError::Dem)?;
         Ok(Self { world })
     }
 

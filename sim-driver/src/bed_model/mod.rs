@@ -23,9 +23,10 @@ pub mod dem_bed;
 mod select;
 pub mod splash_bed;
 
-use anyhow::Result;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+
+use crate::Result;
 
 pub use dem_bed::{DemBed, Start};
 pub use select::{build, restore};

@@ -2,7 +2,7 @@
 //! checkpoint. Apart from the trait (`mod.rs`) so that the trait does not depend on the splash
 //! table, whose measurement fires shots into a DEM bed.
 
-use anyhow::{Result, bail};
+use crate::{CheckpointError, Result};
 
 use super::{BedModel, BedState, DemBed, MidAir, SplashBed, SplashSetup, Start};
 use crate::bed::BedReport;
@@ -32,7 +32,7 @@ pub fn restore(params: &SceneParams, state: BedState) -> Result<Box<dyn BedModel
         BedState::Dem(world) => Ok(Box::new(DemBed::from_state(params, world)?)),
         BedState::Splash(state) => {
             if params.bed_model.model != BedModelKind::Splash {
-                bail!("the checkpoint holds a Splash bed, the scene has bed.model = Dem");
+                return Err(CheckpointError::SplashBedInDemScene.into());
             }
             let setup = splash_setup(params, state.surface, &state.bed_radii, &|_, _| {})?;
             Ok(Box::new(SplashBed::from_state(setup, state)?))

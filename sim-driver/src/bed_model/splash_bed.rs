@@ -49,7 +49,6 @@
 
 use std::sync::Arc;
 
-use anyhow::{Result, bail};
 use dem::sphere_mass;
 use glam::DVec2;
 use rand::SeedableRng;
@@ -58,6 +57,7 @@ use serde::{Deserialize, Serialize};
 use splash::{Coverage, Impact, SplashFunction};
 
 use super::{BedAdvance, BedEvents, BedModel, BedState, ContactBegin, Stepping, Touched};
+use crate::{CheckpointError, Error, Result};
 
 /// A stream of the scene seed for the splash draws.
 const SPLASH_STREAM: u64 = 0x5b1a_5000_0000_0b0d;
@@ -274,15 +274,18 @@ impl SplashBed {
     /// A saved splash bed.
     pub fn from_state(setup: SplashSetup, state: SplashBedState) -> Result<Self> {
         if state.function != setup.identity {
-            bail!(
-                "the checkpoint was made with the splash function {}, the scene has {}",
-                state.function,
-                setup.identity
-            );
+            return Err(CheckpointError::SplashFunction {
+                saved: state.function,
+                scene: setup.identity,
+            }
+            .into());
         }
         let n = state.positions.len();
         if state.velocities.len() != n || state.radii.len() != n || state.resting.len() != n {
-            bail!("the checkpoint's splash bed is inconsistent");
+            return Err(CheckpointError::Inconsistent(
+                "the checkpoint's splash bed is inconsistent".into(),
+            )
+            .into());
         }
         let masses = state
             .radii
@@ -541,7 +544,11 @@ impl BedModel for SplashBed {
 
     fn add_grain(&mut self, position: DVec2, radius: f64, velocity: DVec2) -> Result<usize> {
         if !(position.is_finite() && velocity.is_finite() && radius > 0.0) {
-            bail!("a grain at {position} of radius {radius} with velocity {velocity}");
+            return Err(Error::InvalidGrain {
+                position,
+                radius,
+                velocity,
+            });
         }
         let p = self.wrap(position);
         Ok(self.push(p, radius, velocity))
@@ -628,7 +635,7 @@ impl BedModel for SplashBed {
 
     fn set_free_grain(&mut self, i: usize, position: DVec2, velocity: DVec2) -> Result<()> {
         if !(position.is_finite() && velocity.is_finite()) {
-            bail!("grain {i}: the flight integrator returned a non-finite state");
+            return Err(Error::NonFiniteFlight { grain: i });
         }
         self.positions[i] = self.wrap(position);
         self.velocities[i] = velocity;

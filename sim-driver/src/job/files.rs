@@ -1,10 +1,10 @@
 //! The files of a run: `series.csv` and `profiles.csv` (its tables), `summary.json`, the
 //! snapshots, and the seam through which a caller draws its charts ([`Charts`]).
 
-use anyhow::Result;
 use serde_json::json;
 
 use super::{LoopState, PROFILE_HEADER, RunReport, SERIES_HEADER};
+use crate::Result;
 use crate::output::OutDir;
 use crate::saltation::observe::e_folding_height;
 use crate::saltation::steady::LastToSettle;
@@ -61,7 +61,11 @@ impl RunView<'_> {
 /// Draws a run's charts (`series.svg`, `profiles.svg`) into its folder. The plotting lives
 /// outside this crate (the `studies` crate has the one the binary uses); a caller that wants no
 /// charts passes `&|_, _| Ok(())`.
-pub type Charts = dyn Fn(&RunView<'_>, &OutDir) -> Result<()> + Sync;
+pub type Charts = dyn Fn(&RunView<'_>, &OutDir) -> Result<(), ChartError> + Sync;
+
+/// The error of a caller's [`Charts`]: any error, as this crate does not know the plotting
+/// crate's (it reaches the caller as [`crate::Error::Charts`], message and causes unchanged).
+pub type ChartError = Box<dyn std::error::Error + Send + Sync>;
 
 /// Shortest text that reads back to the same number (no long decimal expansions of tiny values).
 pub fn num(x: f64) -> String {
@@ -278,5 +282,5 @@ pub fn write_outputs(
         "warnings": report.warnings,
     });
     out.write_json("summary.json", &summary)?;
-    charts(&view, out)
+    charts(&view, out).map_err(crate::Error::Charts)
 }

@@ -22,16 +22,16 @@ pub mod report;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
-
 use crate::output::OutDir;
 use crate::progress::Progress;
 use crate::saltation::executor::{Control, Ended, Executor, Observer};
 use crate::saltation::steady::{LastToSettle, SteadyDetector, Verdict};
 use crate::saltation::{Output, Simulation, checkpoint};
 use crate::scene::{Scene, SceneParams};
+use crate::{CheckpointError, Error, Result};
 pub use files::{
-    Charts, RunView, mean_profile, num, q_over_m_column, size_class_columns, write_outputs,
+    ChartError, Charts, RunView, mean_profile, num, q_over_m_column, size_class_columns,
+    write_outputs,
 };
 use report::splash_coverage_warning;
 pub use report::{RunReport, soft_spring_warning, summarize};
@@ -100,15 +100,19 @@ pub fn interrupt() {
 }
 
 /// Runs `f` on a pool of `threads` workers (`0`: the global pool, every core). Results do not
-/// depend on the count (every parallel reduction has a fixed order); only the speed does.
-pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> Result<T> + Send) -> Result<T> {
+/// depend on the count (every parallel reduction has a fixed order); only the speed does. `f`
+/// may return any error that a failure to start the pool ([`Error::ThreadPool`]) converts into.
+pub fn with_threads<T: Send, E: From<Error> + Send>(
+    threads: usize,
+    f: impl FnOnce() -> Result<T, E> + Send,
+) -> Result<T, E> {
     if threads == 0 {
         return f();
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .context("cannot start the worker threads")?;
+        .map_err(Error::from)?;
     pool.install(f)
 }
 
@@ -123,10 +127,9 @@ pub fn start(params: &SceneParams) -> Result<(Simulation, LoopState)> {
 /// as they were when it was saved.
 pub fn resume(out: &OutDir) -> Result<(SceneParams, Simulation, LoopState)> {
     remove_stale_temporaries(out.path());
-    let saved: RunCheckpoint = checkpoint::read(&out.file(CHECKPOINT))
-        .with_context(|| format!("cannot resume from {}", out.path().display()))?;
+    let saved: RunCheckpoint = read_checkpoint(out)?;
     let scene = Scene::from_ron_str(&saved.scene, "<checkpoint scene>")?;
-    let params = scene.validate().context("the checkpoint's scene")?;
+    let params = scene.validate().map_err(CheckpointError::Scene)?;
     let sim = Simulation::from_state(&params, saved.simulation)?;
     Ok((params, sim, saved.run))
 }
@@ -161,14 +164,10 @@ pub fn execute_resumable(
     let saved_at = out.file(CHECKPOINT);
     let (mut sim, mut state) = if saved_at.is_file() {
         remove_stale_temporaries(out.path());
-        let saved: RunCheckpoint = checkpoint::read(&saved_at)
-            .with_context(|| format!("cannot resume from {}", out.path().display()))?;
+        let saved: RunCheckpoint = read_checkpoint(out)?;
         let scene = Scene::from_ron_str(&saved.scene, "<checkpoint scene>")?;
         if scene != params.scene {
-            bail!(
-                "{} is a checkpoint of another scene than this run's: remove it to start again",
-                saved_at.display()
-            );
+            return Err(CheckpointError::OtherScene { path: saved_at }.into());
         }
         let sim = Simulation::from_state(params, saved.simulation)?;
         (sim, saved.run)
@@ -181,11 +180,10 @@ pub fn execute_resumable(
     let report = summarize(params, &sim, &state);
     write_outputs(params, &sim, out, &state, &report, charts)?;
     if outcome == Outcome::Interrupted {
-        bail!(
-            "interrupted at t = {:.4} s (checkpoint in {})",
-            sim.time(),
-            out.path().display()
-        );
+        return Err(Error::Interrupted {
+            t: sim.time(),
+            dir: out.path().to_path_buf(),
+        });
     }
     let finished = Finished {
         grains: sim.bed().len(),
@@ -298,6 +296,14 @@ fn save_checkpoint(
     checkpoint::write(&out.file(CHECKPOINT), &saved)?;
     // The series so far, so that a killed run has its results up to here.
     files::write_tables(params, out, state)
+}
+
+/// The checkpoint in `out`, or why the run cannot resume from it.
+fn read_checkpoint(out: &OutDir) -> Result<RunCheckpoint> {
+    checkpoint::read(&out.file(CHECKPOINT)).map_err(|e| Error::Resume {
+        dir: out.path().to_path_buf(),
+        source: Box::new(e),
+    })
 }
 
 /// A run killed while writing leaves a temporary file; it is never read, so remove it.

@@ -8,9 +8,10 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+
+use crate::{CheckpointError, CheckpointProblem, Error, Result};
 
 /// First bytes of every checkpoint.
 pub const MAGIC: &[u8; 12] = b"AEOLIANCKPT\n";
@@ -22,51 +23,52 @@ const HEADER: usize = MAGIC.len() + 4 + 8 + 4;
 
 /// Writes `value` to `path` as a checkpoint, atomically.
 pub fn write<T: Serialize>(path: &Path, value: &T) -> Result<()> {
-    let payload = postcard::to_allocvec(value).context("cannot serialize the checkpoint")?;
+    let payload = postcard::to_allocvec(value).map_err(CheckpointError::Encode)?;
     let mut bytes = Vec::with_capacity(HEADER + payload.len());
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&FORMAT.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     bytes.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
     bytes.extend_from_slice(&payload);
-    crate::output::write_atomic(path, |w| Ok(w.write_all(&bytes)?))?;
+    crate::output::write_atomic(path, |w| w.write_all(&bytes))?;
     Ok(())
 }
 
 /// Reads a checkpoint written by [`write`], with a clear error for a missing, foreign, truncated
 /// or corrupted file.
 pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T> {
-    let bytes = std::fs::read(path)
-        .with_context(|| format!("cannot read the checkpoint {}", path.display()))?;
-    let broken =
-        |why: String| anyhow::anyhow!("the checkpoint {} is unusable: {why}", path.display());
+    let bytes = std::fs::read(path).map_err(Error::io("read the checkpoint", path))?;
+    let broken = |problem| -> Error {
+        CheckpointError::Unusable {
+            path: path.to_path_buf(),
+            problem,
+        }
+        .into()
+    };
     if bytes.len() < HEADER || &bytes[..MAGIC.len()] != MAGIC {
-        return Err(broken(
-            "it is not an aeolian checkpoint (wrong header)".into(),
-        ));
+        return Err(broken(CheckpointProblem::NotACheckpoint));
     }
     let field = |at: usize, n: usize| &bytes[MAGIC.len() + at..MAGIC.len() + at + n];
     let format = u32::from_le_bytes(field(0, 4).try_into().expect("4 bytes"));
     if format != FORMAT {
-        bail!(broken(format!(
-            "format {format}, this build reads format {FORMAT}"
-        )));
+        return Err(broken(CheckpointProblem::Format {
+            found: format,
+            expected: FORMAT,
+        }));
     }
     let len = u64::from_le_bytes(field(4, 8).try_into().expect("8 bytes")) as usize;
     let crc = u32::from_le_bytes(field(12, 4).try_into().expect("4 bytes"));
     let payload = &bytes[HEADER..];
     if payload.len() != len {
-        return Err(broken(format!(
-            "{} payload bytes where the header says {len} (truncated?)",
-            payload.len()
-        )));
+        return Err(broken(CheckpointProblem::Truncated {
+            found: payload.len(),
+            expected: len,
+        }));
     }
     if crc32fast::hash(payload) != crc {
-        return Err(broken(
-            "its checksum does not match (the file was damaged)".into(),
-        ));
+        return Err(broken(CheckpointProblem::Checksum));
     }
-    postcard::from_bytes(payload).map_err(|e| broken(format!("cannot decode it: {e}")))
+    postcard::from_bytes(payload).map_err(|e| broken(CheckpointProblem::Decode(e)))
 }
 
 #[cfg(test)]

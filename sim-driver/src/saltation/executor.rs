@@ -7,9 +7,8 @@
 //! once (as argmin's `Executor` owns the loop and its observers while a solver writes one
 //! iteration).
 
-use anyhow::Result;
-
 use super::{Output, Simulation};
+use crate::Result;
 use crate::scene::SceneParams;
 
 /// What an observer asks for after an output interval.

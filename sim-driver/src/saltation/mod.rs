@@ -31,7 +31,6 @@ pub mod steady;
 
 use std::collections::BTreeMap;
 
-use anyhow::{Context, Result, bail};
 use charging::{ChargeCounters, ChargingModel, GrainCharge};
 use efield::{FieldSolver, Sources};
 use glam::DVec2;
@@ -41,7 +40,9 @@ use serde::{Deserialize, Serialize};
 use wind::{BodyForce, WindColumn};
 
 use crate::bed_model::{self, BedModel, BedState, Touched};
-use crate::scene::SceneParams;
+use crate::scene::error::IntoSceneError as _;
+use crate::scene::{SceneError, SceneParams};
+use crate::{CheckpointError, Error, Result, Stage};
 use observe::{ProfileAccumulator, Profiles};
 
 /// Everything counted over a run (in `summary.json`; the tests assert them).
@@ -219,10 +220,14 @@ impl Simulation {
             charging::ContactAreaParams::Overlap
         ) && !grains.reports_overlaps()
         {
-            bail!(
-                "charging.contact_area = Overlap: this bed model measures no contact overlaps; \
-                 use contact_area: Hertz (the area from the impact speed and the real moduli)"
-            );
+            // A scene error, though only the bed model knows it: the user fixes the scene.
+            return Err(SceneError::invalid(
+                "charging.contact_area",
+                "Overlap",
+                "this bed model measures no contact overlaps; use contact_area: Hertz (the area \
+                 from the impact speed and the real moduli)",
+            )
+            .into());
         }
         let mut rng = ChaCha8Rng::seed_from_u64(params.seed ^ INJECTION_STREAM);
         let init = &params.init;
@@ -263,8 +268,10 @@ impl Simulation {
         let charges = vec![model.fresh(); n];
 
         // The wind's roughness follows the bed's own mean diameter (D̄/30 unless set).
+        // Validated against the nominal mean diameter; the bed's own may differ (a scene error all
+        // the same, as the user changes `wind` to fix it).
         let wind_params = wind::WindParams::new(&params.scene.wind, mean_diameter)
-            .map_err(|e| anyhow::anyhow!("wind.{e}"))?;
+            .map_err(|e| e.in_section("wind"))?;
         let column = wind::build(&wind_params);
         let body_force = BodyForce::zero(wind_params.cells());
         let force_solver = params.field.force_solver(surface)?;
@@ -325,17 +332,21 @@ impl Simulation {
         let bed = bed_model::restore(params, state.bed)?;
         let n = bed.len();
         if state.charges.len() != n || state.saltating.len() != n {
-            bail!(
+            return Err(CheckpointError::Inconsistent(format!(
                 "the checkpoint is inconsistent: {} grains but {} charge states",
                 n,
                 state.charges.len()
-            );
+            ))
+            .into());
         }
         let wind_params = wind::WindParams::new(&params.scene.wind, state.mean_diameter)
-            .map_err(|e| anyhow::anyhow!("wind.{e}"))?;
+            .map_err(|e| e.in_section("wind"))?;
         let mut column = wind::build(&wind_params);
         if column.state().grid() != state.column.grid() {
-            bail!("the checkpoint's wind grid does not match its scene");
+            return Err(CheckpointError::Inconsistent(
+                "the checkpoint's wind grid does not match its scene".into(),
+            )
+            .into());
         }
         *column.state_mut() = state.column;
         let surface = state.surface;
@@ -609,7 +620,7 @@ impl Simulation {
     ) -> Result<()> {
         let dq = model
             .impact(&mut self.charges[grain], hit, &mut self.charge_counters)
-            .with_context(|| format!("charging grain {grain} at t = {:.6} s", self.time))?;
+            .map_err(|e| Error::Charging(e.into()).stopped(Stage::Impact { grain }, self.time))?;
         self.counters.charge_from_impacts += dq;
         self.charged.push((grain, *hit));
         Ok(())
@@ -627,12 +638,7 @@ impl Simulation {
         let (low, high) = self.charges.split_at_mut(b);
         let dq = model
             .collide(&mut low[a], &mut high[0], col, &mut self.charge_counters)
-            .with_context(|| {
-                format!(
-                    "charging the collision of grains {a} and {b} at t = {:.6} s",
-                    self.time
-                )
-            })?;
+            .map_err(|e| Error::Charging(e.into()).stopped(Stage::Collision { a, b }, self.time))?;
         self.counters.charge_exchanged_in_air += dq.abs();
         Ok(())
     }
@@ -749,10 +755,11 @@ impl Simulation {
     pub fn check_invariants(&self) -> Result<()> {
         for (i, x) in self.bed.positions().iter().enumerate() {
             if !x.is_finite() || x.x < 0.0 || x.x >= self.params.bed.length || x.y < 0.0 {
-                bail!(
-                    "grain {i} left the domain at t = {:.6} s: position {x}",
-                    self.time
-                );
+                return Err(Error::LeftDomain {
+                    grain: i,
+                    t: self.time,
+                    position: *x,
+                });
             }
         }
         Ok(())

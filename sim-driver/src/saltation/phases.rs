@@ -10,7 +10,6 @@
 
 use std::time::Instant;
 
-use anyhow::{Context, Result};
 use efield::Sources;
 use glam::DVec2;
 use serde::Serialize;
@@ -19,6 +18,7 @@ use super::Simulation;
 use super::observe::Sample;
 use crate::bed_model::Stepping;
 use crate::flight::FlightIntegrator;
+use crate::{Error, Result, Stage};
 
 /// Wall time spent in each phase of the flight steps so far [s].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -136,7 +136,7 @@ impl Simulation {
         let report = self
             .bed
             .advance(dt1, &self.external, stepping)
-            .with_context(|| format!("the bed model stopped at t = {:.6} s", self.time))?;
+            .map_err(|e| e.stopped(Stage::Bed, self.time))?;
         self.grow_to_bed();
         self.counters.substeps += u64::from(report.substeps);
         let per_width = self.areal_density * self.params.bed.length;
@@ -213,7 +213,7 @@ impl Simulation {
             let step = self
                 .column
                 .step(dt1, &self.body_force)
-                .with_context(|| format!("the wind column stopped at t = {:.6} s", self.time))?;
+                .map_err(|e| Error::from(e).stopped(Stage::Wind, self.time))?;
             let rho_u2 = self.column.state().air_density() * self.column.state().u_star().powi(2);
             self.counters.far_field_impulse += rho_u2 * dt1 * length;
             self.counters.surface_impulse += step.surface_stress * dt1 * length;
@@ -233,9 +233,9 @@ impl Simulation {
         let mut leaked = 0.0;
         for (i, c) in self.charges.iter_mut().enumerate() {
             if c.charge != 0.0 {
-                leaked += leakage
-                    .relax(c, dt1)
-                    .with_context(|| format!("leakage of grain {i} at t = {:.6} s", self.time))?;
+                leaked += leakage.relax(c, dt1).map_err(|e| {
+                    Error::Charging(e.into()).stopped(Stage::Leakage { grain: i }, self.time)
+                })?;
             }
         }
         self.counters.charge_leaked += leaked;

@@ -114,6 +114,23 @@ impl IntoSceneError for bed_gen::BedError {
     }
 }
 
+impl IntoSceneError for wind::WindError {
+    fn in_section(self, section: &str) -> SceneError {
+        match self {
+            wind::WindError::InvalidParameter {
+                field,
+                value,
+                reason,
+            } => SceneError::Invalid {
+                path: format!("{section}.{field}"),
+                value,
+                reason,
+            },
+            other => SceneError::invalid(section, "", other.to_string()),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,7 @@
 
 mod bed_section;
 mod derived;
-mod error;
+pub(crate) mod error;
 mod overrides;
 mod sections;
 mod source;

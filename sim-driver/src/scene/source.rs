@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{Scene, SceneParams};
+use super::{Scene, SceneError, SceneParams};
 
 /// A scene file (or the embedded default) and the overrides applied to it.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -15,9 +15,8 @@ pub struct SceneSource {
 }
 
 impl SceneSource {
-    /// Loads, overrides and validates the scene. Nothing is written before this succeeds. The
-    /// error is a [`super::SceneError`] (downcast it to tell which).
-    pub fn params(&self) -> anyhow::Result<SceneParams> {
+    /// Loads, overrides and validates the scene. Nothing is written before this succeeds.
+    pub fn params(&self) -> Result<SceneParams, SceneError> {
         let mut scene = Scene::load(self.scene.as_deref())?;
         // Paths in a scene file are relative to its folder; `--set` values to the working
         // directory (they are applied after).
@@ -27,6 +26,6 @@ impl SceneSource {
             scene.bed.resolve_table(folder);
         }
         scene.apply_overrides(&self.set)?;
-        Ok(scene.validate()?)
+        scene.validate()
     }
 }

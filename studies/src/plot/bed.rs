@@ -1,7 +1,7 @@
 //! The picture of a bed (`bed.svg`): a window of the bed with grains coloured by diameter, and the
 //! area-fraction profile with the bulk value and the measured surface.
 
-use anyhow::Result;
+use crate::Result;
 use bed_gen::Bed;
 use plotters::prelude::*;
 

@@ -9,9 +9,10 @@ pub mod bed;
 pub mod run;
 pub mod tradeoff;
 
-use anyhow::{Result, anyhow};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
+
+use crate::{Error, Result};
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -213,11 +214,11 @@ pub fn color(index: usize) -> RGBColor {
     PALETTE[index % PALETTE.len()]
 }
 
-/// A plotters drawing error as an `anyhow` error.
+/// A plotters drawing error as this crate's: as text, since its type depends on the backend.
 pub(crate) fn plot_error<E: std::error::Error + Send + Sync + 'static>(
     e: DrawingAreaErrorKind<E>,
-) -> anyhow::Error {
-    anyhow!("plot: {e}")
+) -> Error {
+    Error::Plot(e.to_string())
 }
 
 /// Formats a tick value compactly (plain for moderate magnitudes, scientific otherwise).

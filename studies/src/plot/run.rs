@@ -2,15 +2,15 @@
 //! `profiles.svg` (flux, q/m, field and wind against height, developing and steady), drawn from
 //! what [`sim_driver::job`] keeps of the run.
 
-use anyhow::Result;
-use sim_driver::job::{RunView, SeriesRow, mean_profile};
+use sim_driver::job::{ChartError, RunView, SeriesRow, mean_profile};
 use sim_driver::output::OutDir;
 use sim_driver::saltation::Output;
 
 use super::{Chart, Series};
 
-/// Draws `series.svg` and `profiles.svg` of a run into `out` (a [`sim_driver::job::Charts`]).
-pub fn charts(view: &RunView<'_>, out: &OutDir) -> Result<()> {
+/// Draws `series.svg` and `profiles.svg` of a run into `out` (a [`sim_driver::job::Charts`], hence
+/// its error type: the coupling library does not know this crate's).
+pub fn charts(view: &RunView<'_>, out: &OutDir) -> Result<(), ChartError> {
     let (params, state, report) = (view.params, view.state, view.report);
     let developing = view.developing();
     let steady = view.steady();

@@ -3,7 +3,7 @@
 //! cross (at the top edge when the method produced no error at all), the default circled, and
 //! the bounds of a stability map drawn as dashed vertical lines.
 
-use anyhow::Result;
+use crate::Result;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 

@@ -5,11 +5,10 @@
 //! run in one go, resumed, or run on a cluster and gathered writes the same bytes (wall times
 //! aside).
 
-use anyhow::{Result, bail};
-
 use super::plan::Sweep;
 use super::point::{PointResult, finished};
 use crate::plot::{self, Chart, Series};
+use crate::{Error, Result};
 use sim_driver::job::{num, q_over_m_column};
 
 /// Mean and sample standard deviation of the finite values (a q/m with no grain airborne is
@@ -291,28 +290,19 @@ pub fn gather(sweep: &Sweep) -> Result<()> {
         })
         .collect();
     if !missing.is_empty() {
-        const SHOWN: usize = 20;
-        let mut list = missing.iter().take(SHOWN).cloned().collect::<Vec<_>>();
-        if missing.len() > SHOWN {
-            list.push(format!("and {} more", missing.len() - SHOWN));
-        }
-        let indices: Vec<String> = sweep
+        let indices = sweep
             .points
             .iter()
             .zip(&found)
             .filter(|(_, r)| r.is_none())
-            .map(|(p, _)| p.index.to_string())
+            .map(|(p, _)| p.index)
             .collect();
-        bail!(
-            "{} of {} points of the sweep in {} are not finished, nothing was gathered:\n  {}\n\
-             run them with `aeolian sweep --resume {}` (or `--point I` each; on Slurm: `sbatch --array={} sweep.sbatch`), then gather again",
-            missing.len(),
-            sweep.points.len(),
-            sweep.dir.path().display(),
-            list.join("\n  "),
-            sweep.dir.path().display(),
-            indices.join(",")
-        );
+        return Err(Error::Unfinished {
+            open: missing,
+            total: sweep.points.len(),
+            dir: sweep.dir.path().to_path_buf(),
+            indices,
+        });
     }
     let results: Vec<PointResult> = found.into_iter().flatten().collect();
     let heights = sweep.points[0]

@@ -23,9 +23,10 @@ pub mod slurm;
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
 use rayon::prelude::*;
 use sim_driver::output::OutDir;
+
+use crate::{Error, Result};
 
 use plan::{
     DONE_FILE, PLAN_FILE, Plan, Point, SCENE_FILE, Sweep, remove_if_present, write_unsynced,
@@ -38,8 +39,7 @@ use plan::{
 /// the output `heights`.
 pub fn create(dir: &Path, plan: Plan, points: Vec<Point>, heights: &[f64]) -> Result<Sweep> {
     let out = OutDir::create(dir)?;
-    let absolute = std::path::absolute(out.path())
-        .with_context(|| format!("cannot resolve {}", out.path().display()))?;
+    let absolute = std::path::absolute(out.path()).map_err(Error::io("resolve", out.path()))?;
     let out = OutDir::create(absolute)?;
     for stale in [PLAN_FILE, "sweep.csv", "sweep.svg"] {
         remove_if_present(&out.file(stale))?;
@@ -48,8 +48,7 @@ pub fn create(dir: &Path, plan: Plan, points: Vec<Point>, heights: &[f64]) -> Re
     // one), the plan is what the sweep reads; 80 synced files would take most of a second.
     points.par_iter().try_for_each(|p| -> Result<()> {
         let sub = out.file(&p.folder);
-        std::fs::create_dir_all(&sub)
-            .with_context(|| format!("cannot create the folder {}", sub.display()))?;
+        std::fs::create_dir_all(&sub).map_err(Error::io("create the folder", &sub))?;
         remove_if_present(&sub.join(DONE_FILE))?;
         remove_if_present(&sub.join(sim_driver::job::CHECKPOINT))?;
         write_unsynced(&sub.join(SCENE_FILE), p.scene.to_ron().as_bytes())

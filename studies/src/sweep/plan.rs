@@ -9,11 +9,19 @@
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 
+use crate::error::RonSyntax;
+use crate::{Error, Result};
 use sim_driver::output::OutDir;
 use sim_driver::scene::{Scene, SceneParams, ron_options};
+
+/// Refuses a sweep's arguments with `format!`'s message ([`Error::Arguments`]).
+macro_rules! refuse {
+    ($($message:tt)*) => {
+        return Err(Error::Arguments(format!($($message)*)))
+    };
+}
 
 /// The plan file in a sweep's folder.
 pub const PLAN_FILE: &str = "sweep.ron";
@@ -119,18 +127,18 @@ pub fn split_values(list: &str) -> Vec<String> {
 /// empty list or value, a value or a parameter given twice.
 pub fn axes(params: &[String], values: &[String]) -> Result<Vec<Axis>> {
     if params.is_empty() {
-        bail!(
+        refuse!(
             "give the parameter to sweep: --param PATH --values A,B,... (e.g. --param env.rh --values 5,10,20), or --resume DIR"
         );
     }
     if params.len() > MAX_AXES {
-        bail!(
+        refuse!(
             "--param is given {} times: a sweep is over one parameter or a grid of two",
             params.len()
         );
     }
     if params.len() != values.len() {
-        bail!(
+        refuse!(
             "each --param needs its own --values list: {} --param, {} --values",
             params.len(),
             values.len()
@@ -141,22 +149,22 @@ pub fn axes(params: &[String], values: &[String]) -> Result<Vec<Axis>> {
     for (param, list) in params.iter().zip(values) {
         let param = param.trim().to_string();
         if param.is_empty() {
-            bail!("--param: give a scene path, e.g. env.rh");
+            refuse!("--param: give a scene path, e.g. env.rh");
         }
         if !seen.insert(param.clone()) {
-            bail!("--param {param} is given twice: sweep two different parameters");
+            refuse!("--param {param} is given twice: sweep two different parameters");
         }
         let values = split_values(list);
         if values.iter().all(String::is_empty) {
-            bail!("--values of --param {param}: give at least one value");
+            refuse!("--values of --param {param}: give at least one value");
         }
         if values.iter().any(String::is_empty) {
-            bail!("--values of --param {param} = `{list}`: an empty value between commas");
+            refuse!("--values of --param {param} = `{list}`: an empty value between commas");
         }
         let mut distinct = HashSet::new();
         for v in &values {
             if !distinct.insert(v) {
-                bail!("--values of --param {param}: {v} is given twice");
+                refuse!("--values of --param {param}: {v} is given twice");
             }
         }
         axes.push(Axis { param, values });
@@ -183,10 +191,10 @@ impl Plan {
     /// [`Plan::points`].
     pub fn new(scene: Scene, axes: Vec<Axis>, seeds: Option<u64>) -> Result<Self> {
         if seeds == Some(0) {
-            bail!("--seeds 0: give at least one seed");
+            refuse!("--seeds 0: give at least one seed");
         }
         if seeds.is_some() && axes.iter().any(|a| a.param == "seed") {
-            bail!(
+            refuse!(
                 "--param seed with --seeds: the seeds of a point are the scene's seed, seed + 1, ...; sweep one or the other"
             );
         }
@@ -241,13 +249,20 @@ impl Plan {
                 .collect();
             scene
                 .apply_overrides(&overrides)
-                .with_context(|| format!("grid point {}", describe_values(self, &values)))?;
+                .map_err(|source| Error::GridPoint {
+                    values: describe_values(self, &values),
+                    source,
+                })?;
             for k in 0..per_cell {
                 let mut scene = scene.clone();
                 if self.seeds.is_some() {
-                    scene.seed = scene.seed.checked_add(k as u64).with_context(|| {
-                        format!("seed {} + {k} does not fit in 64 bits", scene.seed)
-                    })?;
+                    scene.seed = scene
+                        .seed
+                        .checked_add(k as u64)
+                        .ok_or(Error::SeedOverflow {
+                            seed: scene.seed,
+                            offset: k as u64,
+                        })?;
                 }
                 let mut folder: Vec<String> = self
                     .axes
@@ -321,9 +336,10 @@ impl Point {
 
     /// The point's validated scene; an invalid one names the point and the field.
     pub fn params(&self, plan: &Plan) -> Result<SceneParams> {
-        self.scene
-            .validate()
-            .with_context(|| format!("{} has an invalid scene", self.describe(plan)))
+        self.scene.validate().map_err(|source| Error::InvalidPoint {
+            point: self.describe(plan),
+            source,
+        })
     }
 }
 
@@ -333,9 +349,7 @@ fn absolute_bed_from(scene: &mut Scene) -> Result<()> {
     if let Some(p) = &scene.domain.bed_from
         && p.is_relative()
     {
-        scene.domain.bed_from = Some(
-            std::path::absolute(p).with_context(|| format!("domain.bed_from = {}", p.display()))?,
-        );
+        scene.domain.bed_from = Some(std::path::absolute(p).map_err(Error::io("resolve", p))?);
     }
     Ok(())
 }
@@ -363,10 +377,13 @@ pub fn validate_all(plan: &Plan, points: &[Point]) -> Result<Vec<f64>> {
         let h = params.field.heights().to_vec();
         match &heights {
             None => heights = Some(h),
-            Some(first) if *first != h => bail!(
-                "{} has the output heights {h:?}, point 0 {first:?}: the points of a sweep must share field.heights (the columns of sweep.csv)",
-                p.describe(plan)
-            ),
+            Some(first) if *first != h => {
+                return Err(Error::HeightsDiffer {
+                    point: p.describe(plan),
+                    heights: h,
+                    first: first.clone(),
+                });
+            }
             Some(_) => {}
         }
     }
@@ -379,44 +396,50 @@ impl Sweep {
     pub fn open(dir: &Path) -> Result<Self> {
         let file = dir.join(PLAN_FILE);
         if !dir.is_dir() {
-            bail!("--resume {}: no such folder", dir.display());
+            return Err(Error::NoSuchFolder {
+                dir: dir.to_path_buf(),
+            });
         }
         if !file.is_file() {
-            bail!(
-                "--resume {}: not a planned sweep (it has no {PLAN_FILE}; a sweep writes it when it starts: `aeolian sweep [SCENE] --param PATH --values ... --out DIR`)",
-                dir.display()
-            );
+            return Err(Error::NotASweep {
+                dir: dir.to_path_buf(),
+            });
         }
-        let text = std::fs::read_to_string(&file)
-            .with_context(|| format!("cannot read {}", file.display()))?;
-        let plan: Plan = ron_options()
-            .from_str(&text)
-            .map_err(|e| anyhow::anyhow!("{}:{e}", file.display()))
-            .with_context(|| format!("--resume {}: the plan is unreadable", dir.display()))?;
+        let text = std::fs::read_to_string(&file).map_err(Error::io("read", &file))?;
+        let plan: Plan = match ron_options().from_str(&text) {
+            Ok(plan) => plan,
+            Err(error) => {
+                return Err(Error::PlanUnreadable {
+                    dir: dir.to_path_buf(),
+                    source: Box::new(RonSyntax { file, error }),
+                });
+            }
+        };
+        let invalid = |reason: String| Error::PlanInvalid {
+            file: file.clone(),
+            reason,
+        };
         if plan.format != FORMAT {
-            bail!(
-                "{}: plan format {}, this build reads format {FORMAT}",
-                file.display(),
-                plan.format
-            );
+            return Err(Error::PlanFormat {
+                file,
+                found: plan.format,
+                expected: FORMAT,
+            });
         }
         if plan.axes.is_empty() || plan.axes.len() > MAX_AXES {
-            bail!(
-                "{}: {} swept parameters (1 or {MAX_AXES} allowed)",
-                file.display(),
+            return Err(invalid(format!(
+                "{} swept parameters (1 or {MAX_AXES} allowed)",
                 plan.axes.len()
-            );
+            )));
         }
         if plan.axes.iter().any(|a| a.values.is_empty()) || plan.seeds == Some(0) {
-            bail!("{}: a parameter without values, or no seed", file.display());
+            return Err(invalid("a parameter without values, or no seed".into()));
         }
-        let points = plan
-            .points()
-            .with_context(|| format!("the plan in {}", file.display()))?;
-        let out = OutDir::create(
-            std::path::absolute(dir)
-                .with_context(|| format!("cannot resolve {}", dir.display()))?,
-        )?;
+        let points = plan.points().map_err(|e| Error::PlanPoints {
+            file: file.clone(),
+            source: Box::new(e),
+        })?;
+        let out = OutDir::create(std::path::absolute(dir).map_err(Error::io("resolve", dir))?)?;
         Ok(Self {
             plan,
             points,
@@ -453,17 +476,15 @@ pub(super) fn write_unsynced(path: &Path, bytes: &[u8]) -> Result<()> {
         .map(|n| n.to_string_lossy())
         .unwrap_or_default();
     let temporary = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    std::fs::write(&temporary, bytes)
-        .with_context(|| format!("cannot write {}", temporary.display()))?;
-    std::fs::rename(&temporary, path)
-        .with_context(|| format!("cannot move {} into place", path.display()))
+    std::fs::write(&temporary, bytes).map_err(Error::io("write", &temporary))?;
+    std::fs::rename(&temporary, path).map_err(Error::io("rename the temporary file to", path))
 }
 
 pub(super) fn remove_if_present(path: &Path) -> Result<()> {
     match std::fs::remove_file(path) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
-        Err(e) => Err(e).with_context(|| format!("cannot remove {}", path.display())),
+        Err(e) => Err(Error::io("remove", path)(e)),
     }
 }
 

@@ -6,10 +6,10 @@
 //! its last checkpoint, or starts it if it has none) or a complete point. A marker whose index,
 //! values or seed are not the plan's is not this sweep's and counts as open.
 
-use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use super::plan::{DONE_FILE, Point, Sweep};
+use crate::{Error, Result};
 use sim_driver::job::{Finished, Outcome, execute_resumable};
 use sim_driver::output::OutDir;
 use sim_driver::progress::Progress;
@@ -98,21 +98,25 @@ pub fn run_point(
     if let Some(done) = finished(sweep, point) {
         return Ok(PointEnd::Done(done));
     }
-    let what = || point.describe(&sweep.plan);
+    // What fails in the coupling library names the point.
+    let at_point = |e: sim_driver::Error| Error::Point {
+        point: point.describe(&sweep.plan),
+        source: Box::new(e),
+    };
     let params = point.params(&sweep.plan)?;
-    let out = OutDir::create(sweep.folder(point)).with_context(what)?;
+    let out = OutDir::create(sweep.folder(point)).map_err(at_point)?;
     let (outcome, f) =
         execute_resumable(&params, &out, progress, stop_at, &crate::plot::run::charts)
-            .with_context(what)?;
+            .map_err(at_point)?;
     if outcome == Outcome::Stopped {
         return Ok(PointEnd::Stopped(f.t_end));
     }
     let result = PointResult::new(point, &f);
     let text = ron_options()
         .to_string(&result)
-        .context("cannot serialize a point's results")?;
+        .map_err(Error::SerializeResults)?;
     out.write_bytes(DONE_FILE, format!("{text}\n").as_bytes())
-        .with_context(what)?;
+        .map_err(at_point)?;
     Ok(PointEnd::Done(result))
 }
 

@@ -16,9 +16,8 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
-
 use super::plan::Sweep;
+use crate::{Error, Result};
 
 /// Slurm's default `MaxArraySize` (largest array index + 1).
 const DEFAULT_MAX_ARRAY: usize = 1001;
@@ -34,15 +33,15 @@ pub fn write(sweep: &Sweep, exe: &Path) -> Result<std::path::PathBuf> {
     let dir = sweep.dir.path();
     let dir_text = dir
         .to_str()
-        .with_context(|| format!("--slurm: the folder {} is not UTF-8", dir.display()))?;
+        .ok_or_else(|| Error::Slurm(format!("the folder {} is not UTF-8", dir.display())))?;
     if dir_text.chars().any(|c| c.is_whitespace() || c == '\'') {
-        bail!(
-            "--slurm: the folder `{dir_text}` holds a space or a quote, which #SBATCH lines cannot hold: choose another --out"
-        );
+        return Err(Error::Slurm(format!(
+            "the folder `{dir_text}` holds a space or a quote, which #SBATCH lines cannot hold: choose another --out"
+        )));
     }
     let exe = exe
         .to_str()
-        .with_context(|| format!("--slurm: the binary's path {} is not UTF-8", exe.display()))?;
+        .ok_or_else(|| Error::Slurm(format!("the binary's path {} is not UTF-8", exe.display())))?;
     let n = sweep.points.len();
     sweep.dir.sub("slurm")?;
     let (q_exe, q_dir) = (quoted(exe), quoted(dir_text));
@@ -102,7 +101,7 @@ echo \"gather job $gather: after the array (log: {dir_text}/slurm/gather.out)\"
         use std::os::unix::fs::PermissionsExt;
         let file = sweep.dir.file(name);
         std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o755))
-            .with_context(|| format!("cannot make {} executable", file.display()))?;
+            .map_err(Error::io("set the permissions of", &file))?;
     }
     if n > DEFAULT_MAX_ARRAY {
         eprintln!(

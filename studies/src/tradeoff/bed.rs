@@ -25,7 +25,7 @@
 //! No order of convergence is promised: the error falls with `candidates` until it reaches the
 //! realization noise (a few tens of candidates), and vanishes once the front is covered.
 
-use anyhow::{Context as _, Result};
+use crate::{Error, Result};
 use bed_gen::analysis;
 use bed_gen::{AftMep, AftMepConfig, Bed, BedGenerator, BedSpec};
 
@@ -64,8 +64,8 @@ pub fn spec(ctx: &Context<'_>) -> Result<BedSpec> {
     let d = p.bed.sizes.mean_diameter();
     let length = (ctx.pick(1.0, 0.5) * STRIP_DIAMETERS * d).min(p.bed.length);
     let depth = p.bed.depth;
-    let probe = BedSpec::new(length, depth, None, &p.scene.grains.size)
-        .context("the strip of the bed trade-off")?;
+    let setup = |e: bed_gen::BedError| Error::setup("the strip of the bed trade-off")(e.into());
+    let probe = BedSpec::new(length, depth, None, &p.scene.grains.size).map_err(setup)?;
     let count = probe
         .expected_count(sim_driver::scene::TYPICAL_PACKING)
         .floor() as usize;
@@ -76,7 +76,7 @@ pub fn spec(ctx: &Context<'_>) -> Result<BedSpec> {
         Some(count.max(1)),
         &p.scene.grains.size,
     )
-    .context("the strip of the bed trade-off")
+    .map_err(setup)
 }
 
 /// A bed generated with `candidates`.

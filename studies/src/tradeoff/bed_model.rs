@@ -30,7 +30,7 @@
 //! table counts an ejectum only when it clears the surface by D̄, the experiments' criterion).
 //! DESIGN section 4b names the first; docs/tradeoff.md measures both.
 
-use anyhow::Result;
+use crate::Result;
 
 use super::run::{
     Deviation, Panel, ReplicaMean, RunResult, Strip, deviation_charts, seeds, simulate,

@@ -31,7 +31,7 @@
 //! names the grains, the step and the fix. The map draws the enforced bound `t_c/20` and the
 //! `t_c/10` where DESIGN section 11 places the failure.
 
-use anyhow::{Context as _, Result};
+use crate::{Error, Result};
 use dem::{
     DemConfig, DemParams, DemScene, Grain, HertzConfig, NormalLaw, NormalLawConfig,
     NormalLawParams, SleepingConfig, World,
@@ -144,7 +144,8 @@ impl Collision {
         if let Some(e) = restitution {
             config.restitution = e;
         }
-        let params = DemParams::new(&config, &scene).context("DEM parameters of the trade-off")?;
+        let params = DemParams::new(&config, &scene)
+            .map_err(|e| Error::setup("DEM parameters of the trade-off")(e.into()))?;
         let m_eff = 0.5 * dem::sphere_mass(radius, p.material.density);
         let r_eff = 0.5 * radius;
         let contact_time = match params.normal_law() {
@@ -224,10 +225,11 @@ impl Collision {
             }
             previous = g;
         }
-        anyhow::bail!(
-            "{}: no complete collision at dt = {dt:e} s within {max_steps} steps",
-            self.law.label()
-        )
+        Err(Error::NoCollision {
+            law: self.law.label(),
+            dt,
+            max_steps,
+        })
     }
 
     /// The collision's relative errors `(restitution, contact time)` with `params`, averaged over
@@ -265,7 +267,7 @@ impl SettlingBed {
         let radius = 0.5 * p.bed.sizes.min_diameter();
         let scene = DemScene::monodisperse(2.0 * radius * cols as f64, p.material.density, radius);
         let params = DemParams::new(&config(ctx, law, true), &scene)
-            .context("DEM parameters of the trade-off bed")?;
+            .map_err(|e| Error::setup("DEM parameters of the trade-off bed")(e.into()))?;
         Ok(Self {
             contact_time: params.contact_time(),
             params,

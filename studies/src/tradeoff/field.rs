@@ -25,7 +25,7 @@
 //! and LayerAveraged replaces the pointwise field by its x-average (what it misses is the
 //! grain-scale fluctuation, which does not fall with any knob).
 
-use anyhow::Result;
+use crate::Result;
 use efield::{
     Boundary, Direct, FieldSolver, Geometry, LayerAveraged, Periodic, Sources,
     field_line_charge_periodic,

@@ -27,7 +27,7 @@
 //! [`Relaxation::run`] stops with [`FlightFailure::Unstable`], which names the bound. For the hop,
 //! accuracy fails long before stability: at `Δt1 = 1e-2 s` Euler is already off by several percent.
 
-use anyhow::Result;
+use crate::Result;
 use glam::DVec2;
 
 use super::{ChartSpec, Context, Point, StageReport};

@@ -42,7 +42,7 @@ pub mod wind;
 
 use std::time::Instant;
 
-use anyhow::Result;
+use crate::Result;
 use sim_driver::scene::SceneParams;
 
 /// A stage of `aeolian tradeoff --stage NAME`.

@@ -47,7 +47,7 @@
 
 use std::time::Instant;
 
-use anyhow::{Context as _, Result};
+use crate::{Error, Result};
 
 use super::{ChartSpec, Context, Point, StageReport, with_setting};
 use sim_driver::saltation::Simulation;
@@ -210,9 +210,12 @@ pub fn params_for(
     set.extend(method.overrides());
     set.push(format!("seed={seed}"));
     scene.apply_overrides(&set)?;
-    scene
-        .validate()
-        .with_context(|| format!("the strip of the run trade-off ({})", set.join(" ")))
+    scene.validate().map_err(|e| {
+        Error::setup(format!(
+            "the strip of the run trade-off ({})",
+            set.join(" ")
+        ))(e.into())
+    })
 }
 
 /// The 97.5 % quantile of Student's t with `dof` degrees of freedom (two-sided 95 %): a
@@ -427,7 +430,11 @@ struct Rows {
 }
 
 impl Observer for Rows {
-    fn interval(&mut self, _sim: &Simulation, o: sim_driver::saltation::Output) -> Result<Control> {
+    fn interval(
+        &mut self,
+        _sim: &Simulation,
+        o: sim_driver::saltation::Output,
+    ) -> sim_driver::Result<Control> {
         self.rows.push(Row::of(&o));
         if o.t > self.window_start + 1e-12 {
             if self.flux_sum.is_empty() {
@@ -641,7 +648,7 @@ pub fn deviation_charts(reference: &str, replicas: usize, panels: &[Panel]) -> V
 /// The points, notes and panels of the measured sweep `all` (brute force first: the reference).
 pub fn report(ctx: &Context<'_>, strip: &Strip, all: &[MethodRuns]) -> Result<StageReport> {
     let Some(reference) = all.first().filter(|m| m.how == Method::BruteForce) else {
-        anyhow::bail!("the run trade-off needs brute force first, as its reference");
+        return Err(Error::NoReference);
     };
     let scene_method = Method::of_scene(ctx.params);
     let mut report = StageReport::default();

@@ -27,7 +27,7 @@
 //! `step_unchecked`, the near-bed wind oscillates and, further past, blows up (`NonFinite`). The
 //! stability map draws the error against `Δt/bound` with the enforced bound at 1.
 
-use anyhow::{Context as _, Result};
+use crate::{Error, Result};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wind::{BodyForce, ExplicitColumn, Scheme, WindColumn, WindConfig, WindError, WindParams};
@@ -99,7 +99,7 @@ impl Transient {
             ..ctx.params.scene.wind.clone()
         };
         let params = WindParams::new(&config, ctx.params.bed.sizes.mean_diameter())
-            .context("wind parameters of the trade-off study")?;
+            .map_err(|e| Error::setup("wind parameters of the trade-off study")(e.into()))?;
         let mean = mean_force(&params);
         let intervals = (duration / FORCE_INTERVAL).round().max(1.0) as usize;
         let mut rng = ChaCha8Rng::seed_from_u64(ctx.params.seed);
