@@ -158,6 +158,21 @@ mod tests {
     }
 
     #[test]
+    fn a_folder_that_cannot_be_created_is_an_io_error_on_its_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("a-file");
+        fs::write(&file, b"").unwrap();
+        let under = file.join("out");
+        match OutDir::create(&under) {
+            Err(Error::Io { action, path, .. }) => {
+                assert_eq!(action, "create the output folder");
+                assert_eq!(path, under);
+            }
+            other => panic!("not an I/O error: {other:?}"),
+        }
+    }
+
+    #[test]
     fn a_write_replaces_the_previous_version_whole() {
         let dir = tempfile::tempdir().unwrap();
         let out = OutDir::create(dir.path()).unwrap();

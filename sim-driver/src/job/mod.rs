@@ -478,3 +478,44 @@ impl Observer for RunObserver<'_> {
         Ok(Control::Continue)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resuming_a_folder_without_a_checkpoint_names_the_folder_and_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = OutDir::create(dir.path()).unwrap();
+        let Err(e) = resume(&out) else {
+            panic!("a folder without a checkpoint was resumed");
+        };
+        let Error::Resume {
+            dir: folder,
+            source,
+        } = &e
+        else {
+            panic!("not a resume error: {e}");
+        };
+        assert_eq!(folder, dir.path());
+        match source.as_ref() {
+            Error::Io { path, source, .. } => {
+                assert_eq!(*path, out.file(CHECKPOINT));
+                assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
+            }
+            other => panic!("not an I/O error: {other}"),
+        }
+        // The message and its cause, as the binary prints them.
+        assert_eq!(
+            e.to_string(),
+            format!("cannot resume from {}", dir.path().display())
+        );
+        assert_eq!(
+            source.to_string(),
+            format!(
+                "cannot read the checkpoint {}",
+                out.file(CHECKPOINT).display()
+            )
+        );
+    }
+}

@@ -99,19 +99,41 @@ mod tests {
         let last = bytes.len() - 1;
         bytes[last] ^= 1;
         std::fs::write(&path, &bytes).unwrap();
-        let e = read::<Sample>(&path).unwrap_err().to_string();
-        assert!(e.contains("checksum"), "{e}");
+        let problem = |path: &Path| match read::<Sample>(path) {
+            Err(Error::Checkpoint(CheckpointError::Unusable { path: p, problem })) => {
+                assert_eq!(p, path);
+                problem
+            }
+            other => panic!("not an unusable checkpoint: {:?}", other.err()),
+        };
+        assert_eq!(problem(&path), CheckpointProblem::Checksum);
         // Truncate it.
         std::fs::write(&path, &bytes[..bytes.len() - 3]).unwrap();
-        let e = read::<Sample>(&path).unwrap_err().to_string();
-        assert!(e.contains("truncated"), "{e}");
+        let e = problem(&path);
+        assert!(matches!(e, CheckpointProblem::Truncated { .. }), "{e}");
+        assert!(e.to_string().contains("truncated"), "{e}");
+        // Another build's format.
+        let mut other = bytes.clone();
+        other[MAGIC.len()..MAGIC.len() + 4].copy_from_slice(&(FORMAT + 1).to_le_bytes());
+        std::fs::write(&path, &other).unwrap();
+        assert_eq!(
+            problem(&path),
+            CheckpointProblem::Format {
+                found: FORMAT + 1,
+                expected: FORMAT
+            }
+        );
         // Not a checkpoint at all.
         std::fs::write(&path, b"hello").unwrap();
-        assert!(
-            read::<Sample>(&path)
-                .unwrap_err()
-                .to_string()
-                .contains("not an aeolian checkpoint")
-        );
+        assert_eq!(problem(&path), CheckpointProblem::NotACheckpoint);
+        // No file: an I/O error naming it.
+        let missing = dir.path().join("none.bin");
+        match read::<Sample>(&missing) {
+            Err(Error::Io { path, source, .. }) => {
+                assert_eq!(path, missing);
+                assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
+            }
+            other => panic!("not an I/O error: {:?}", other.err()),
+        }
     }
 }

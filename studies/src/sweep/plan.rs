@@ -574,4 +574,36 @@ mod tests {
         let back: Plan = ron_options().from_str(&plan.to_ron()).unwrap();
         assert_eq!(back, plan);
     }
+
+    #[test]
+    fn a_folder_that_is_not_a_sweep_is_refused_by_kind() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("missing");
+        assert!(matches!(
+            Sweep::open(&missing),
+            Err(Error::NoSuchFolder { dir: d }) if d == missing
+        ));
+        assert!(matches!(
+            Sweep::open(dir.path()),
+            Err(Error::NotASweep { dir: d }) if d == dir.path()
+        ));
+        std::fs::write(dir.path().join(PLAN_FILE), "(format: 1, axes: [").unwrap();
+        match Sweep::open(dir.path()) {
+            Err(Error::PlanUnreadable { source, .. }) => {
+                assert_eq!(source.file, dir.path().join(PLAN_FILE));
+                // The cause names the file and the place in it, as `--resume` prints it.
+                assert!(
+                    source
+                        .to_string()
+                        .starts_with(&format!("{}:1:", dir.path().join(PLAN_FILE).display())),
+                    "{source}"
+                );
+            }
+            other => panic!("not an unreadable plan: {:?}", other.err()),
+        }
+        assert!(matches!(
+            axes(&["env.rh".into()], &[]),
+            Err(Error::Arguments(m)) if m.contains("1 --param, 0 --values")
+        ));
+    }
 }
