@@ -93,7 +93,7 @@ pub enum Error {
     Stopped {
         /// Which stage, and which grains.
         stage: Stage,
-        /// Simulated time [s].
+        /// Simulated time \[s\].
         t: f64,
         /// What the stage said.
         source: Box<Error>,
@@ -104,19 +104,19 @@ pub enum Error {
     LeftDomain {
         /// The grain.
         grain: usize,
-        /// Simulated time [s].
+        /// Simulated time \[s\].
         t: f64,
-        /// Where it was [m].
+        /// Where it was \[m\].
         position: DVec2,
     },
     /// A grain a splash bed cannot hold (not finite, or of radius ≤ 0).
     #[error("a grain at {position} of radius {radius} with velocity {velocity}")]
     InvalidGrain {
-        /// Its centre [m].
+        /// Its centre \[m\].
         position: DVec2,
-        /// Its radius [m].
+        /// Its radius \[m\].
         radius: f64,
-        /// Its velocity [m/s].
+        /// Its velocity \[m/s\].
         velocity: DVec2,
     },
     /// The flight integrator gave a splash bed's grain a non-finite position or velocity.
@@ -128,7 +128,7 @@ pub enum Error {
     /// Ctrl-C ([`crate::job::interrupt`]): the run saved a checkpoint and stopped.
     #[error("interrupted at t = {t:.4} s (checkpoint in {})", dir.display())]
     Interrupted {
-        /// Simulated time of the checkpoint [s].
+        /// Simulated time of the checkpoint \[s\].
         t: f64,
         /// The run's folder.
         dir: PathBuf,
@@ -193,11 +193,11 @@ pub enum Error {
     Shot {
         /// The shot's number at its condition.
         shot: u64,
-        /// Impact speed [m/s].
+        /// Impact speed \[m/s\].
         speed: f64,
-        /// Impact angle below the horizontal [degrees].
+        /// Impact angle below the horizontal \[degrees\].
         angle: f64,
-        /// Where it was aimed [m].
+        /// Where it was aimed \[m\].
         x: f64,
         /// What the DEM says (boxed: it is large, and this is rare).
         source: Box<dem::DemError>,
@@ -209,9 +209,9 @@ pub enum Error {
     ShotMissed {
         /// The shot's number at its condition.
         shot: u64,
-        /// Where it was aimed [m].
+        /// Where it was aimed \[m\].
         x: f64,
-        /// How long it was followed [s].
+        /// How long it was followed \[s\].
         t_max: f64,
     },
     /// A ballistic shot that cannot arrive at its impact velocity: a grain starting above the bed
@@ -222,19 +222,19 @@ pub enum Error {
          --speed or --angle"
     )]
     ImpactTooSlow {
-        /// Impact speed [m/s].
+        /// Impact speed \[m/s\].
         speed: f64,
-        /// Impact angle [degrees].
+        /// Impact angle \[degrees\].
         angle: f64,
-        /// Its vertical component [m/s].
+        /// Its vertical component \[m/s\].
         vertical: f64,
-        /// The height the grain starts above its impact point [m].
+        /// The height the grain starts above its impact point \[m\].
         height: f64,
     },
     /// Splash shots need gravity straight down.
     #[error("aeolian splash needs gravity along −y (dem.gravity = {gravity})")]
     SplashGravity {
-        /// `dem.gravity` [m/s²].
+        /// `dem.gravity` \[m/s²\].
         gravity: DVec2,
     },
 }

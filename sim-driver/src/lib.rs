@@ -15,7 +15,15 @@
 //! grain fired into a settled bed), [`splash_table`] (the splash bed's table: measured, cached,
 //! checked), [`flight`] (drag and the flight integrators), [`saltation`] (the coupled run: the
 //! step, the executor, the observables), [`job`] (the main job: its loop, its files),
-//! [`output`] (atomic files), [`vtk`] (ParaView snapshots), [`progress`] (the progress seam).
+//! [`output`] (atomic files), [`vtk`] (ParaView snapshots), [`progress`] (the progress seam),
+//! [`error`] (the crate's [`Error`]).
+//!
+//! Errors are typed ([`Error`], re-exported here with its [`Result`]): a caller matches on what
+//! failed (a scene value, a file and its path, a refused splash table, a checkpoint, a stage of a
+//! run at a time) instead of parsing a message, and each physics crate's error comes through as
+//! itself (`#[from]`). The cost is a variant per kind of failure; the gain is that a sweep, a test
+//! or another program can react to one (resume, re-measure a table, report a point) without
+//! `anyhow`, which only the binary uses, to print the chain.
 
 // `summary.json` of `aeolian run` is one `json!` literal of some seventy fields.
 #![recursion_limit = "256"]

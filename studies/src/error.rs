@@ -103,9 +103,9 @@ pub enum Error {
     HeightsDiffer {
         /// The point.
         point: String,
-        /// Its heights [m].
+        /// Its heights \[m\].
         heights: Vec<f64>,
-        /// Point 0's [m].
+        /// Point 0's \[m\].
         first: Vec<f64>,
     },
     /// A point's run failed (its folder, its checkpoint, the run, its files).
@@ -197,7 +197,7 @@ pub enum Error {
     NoCollision {
         /// The contact law.
         law: &'static str,
-        /// The step [s].
+        /// The step \[s\].
         dt: f64,
         /// The budget.
         max_steps: u64,

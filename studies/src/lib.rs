@@ -9,6 +9,11 @@
 //! They are a crate of their own so that the coupling library (`sim-driver`) stays free of
 //! plotting and of study code it does not need, and so that the command line (`aeolian`) stays a
 //! thin layer of arguments over them; benches and tests reuse the reference problems directly.
+//!
+//! Errors are typed ([`Error`], with its [`Result`]): the coupling library's
+//! ([`sim_driver::Error`]) and the physics crates' come through as themselves, and the studies'
+//! own (a sweep's arguments or plan, an unfinished gather, a chart, a trade-off that cannot set
+//! up its problem) are variants of their own. Only the binary turns them into `anyhow` errors.
 
 pub mod charge;
 pub mod error;

@@ -28,9 +28,11 @@
 //!
 //! # Adding a stage
 //!
-//! Write a module with `pub fn run(ctx: &Context<'_>) -> Result<StageReport>`, add a
-//! [`StageName`] variant (its name on the command line comes from clap) and its arm in
-//! [`run_stage`]. That is all: `--stage all`, the CSV, the charts and the Pareto check pick it up.
+//! Write a module with `pub fn measure_stage(ctx: &Context<'_>) -> Result<StageReport>` (this
+//! crate's [`Result`]: a setting that fails is a `failed` point, not an error; an error is a
+//! problem the stage cannot set up, [`crate::Error::TradeoffSetup`]), add a [`StageName`] variant
+//! (its name on the command line comes from clap) and its arm in [`run_stage`]. That is all:
+//! `--stage all`, the CSV, the charts and the Pareto check pick it up.
 
 pub mod bed;
 pub mod bed_model;
