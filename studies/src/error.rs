@@ -192,6 +192,15 @@ pub enum Error {
     /// The run trade-off was given its methods without brute force first.
     #[error("the run trade-off needs brute force first, as its reference")]
     NoReference,
+    /// The stiffness trade-off's reference (the scene's k_n at t_c/40) stopped: nothing to
+    /// compare with.
+    #[error("the stiffness stage's reference (k_n = {k_n} N/m at t_c/40) stopped: {why}")]
+    ReferenceStopped {
+        /// Its stiffness \[N/m\].
+        k_n: f64,
+        /// The DEM's message (the splash's, the run's, or both).
+        why: String,
+    },
     /// The head-on collision did not end within its step budget.
     #[error("{law}: no complete collision at dt = {dt:e} s within {max_steps} steps")]
     NoCollision {

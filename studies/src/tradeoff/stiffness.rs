@@ -39,7 +39,7 @@
 //! agreement: the errors of the reference runs themselves (noted) say how large a change the
 //! stage can resolve. docs/tradeoff.md (`stiffness`) reads the measured chart.
 
-use anyhow::Result;
+use crate::Result;
 
 use super::run::{Deviation, ReplicaMean, RunResult, Strip, seeds, simulate, t_975};
 use super::{ChartSpec, Context, Point, StageReport};
@@ -230,7 +230,7 @@ fn measure(ctx: &Context<'_>, setting: Setting, strip: &Strip) -> Result<Measure
     let splash_params = setting.apply(ctx.params, &["domain.length=0.02".to_string()])?;
     let d = splash_params.bed.sizes.mean_diameter();
     let options = SplashOptions {
-        speeds: vec![splash_speed_ratio() * (9.8 * d).sqrt()],
+        speeds: vec![splash_speed_ratio() * (9.8_f64 * d).sqrt()],
         angles,
         repeat: ctx.pick(SPLASH_SHOTS, 2),
     };
@@ -341,19 +341,18 @@ fn report(
 ) -> Result<StageReport> {
     let mut report = StageReport::default();
     let (Ok(ref_runs), Ok(ref_splash)) = (&reference.runs, &reference.splash) else {
-        anyhow::bail!(
-            "the stiffness stage's reference (k_n = {} N/m at t_c/40) stopped: {}",
-            reference.setting.k_n,
-            [
+        return Err(crate::Error::ReferenceStopped {
+            k_n: reference.setting.k_n,
+            why: [
                 reference.runs.as_ref().err(),
-                reference.splash.as_ref().err()
+                reference.splash.as_ref().err(),
             ]
             .into_iter()
             .flatten()
             .cloned()
             .collect::<Vec<String>>()
-            .join("; ")
-        );
+            .join("; "),
+        });
     };
     let est: Vec<ReplicaMean> = (0..4)
         .map(|k| ReplicaMean::of(&reference.values(k)))
