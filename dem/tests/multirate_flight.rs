@@ -140,3 +140,59 @@ fn multi_rate_reproduces_brute_force_under_gravity() {
     assert!((vm - vb).length() < 1e-9 * vb.length(), "{vm:?} vs {vb:?}");
     assert!((pm - pb).length() < 1e-9 * pb.length(), "{pm:?} vs {pb:?}");
 }
+
+#[test]
+fn a_grain_hit_in_mid_step_cannot_fly_into_a_free_neighbour() {
+    // Three grains on a line in free space, none in contact: a fast grain A, then B at rest in
+    // its way, then C at rest just beyond B. A hits B within the flight step and B, kicked to
+    // about A's speed, reaches C within the same step. B's own reach (at rest: the margin) does
+    // not touch C's, so the classifier may leave C free only if it forgets that B, once found
+    // contact-active, can be kicked to twice the fastest contact-active speed: the driver would
+    // then hold C still while B, sub-stepped alone, passes into it.
+    let cfg = DemConfig {
+        gravity: DVec2::ZERO,
+        ..DemConfig::default()
+    };
+    let scene = DemScene {
+        length: 0.05,
+        ..scene(R, R)
+    };
+    let mut w = World::new(DemParams::new(&cfg, &scene).unwrap());
+    let (dt1, v) = (1e-4, 2.0);
+    let y = 0.01;
+    let a = w
+        .add_grain(Grain::at_rest(DVec2::new(0.01, y), R).with_velocity(DVec2::new(v, 0.0)))
+        .unwrap();
+    // A meets B after 0.25 Δt1; B then has 0.75 Δt1 at ~0.95 v to cross the 0.5 R gap to C.
+    let b = w
+        .add_grain(Grain::at_rest(
+            DVec2::new(0.01 + 2.0 * R + 0.25 * v * dt1, y),
+            R,
+        ))
+        .unwrap();
+    let c = w
+        .add_grain(Grain::at_rest(
+            DVec2::new(0.01 + 4.5 * R + 0.25 * v * dt1, y),
+            R,
+        ))
+        .unwrap();
+    let ext = vec![DVec2::ZERO; w.len()];
+    w.advance(dt1, &ext, AdvanceMode::MultiRate).unwrap();
+    assert!(
+        !w.free_grains().contains(&(c as u32)),
+        "C was left to the flight integrator: {:?}",
+        w.free_grains()
+    );
+    fly(&mut w, dt1);
+    // B has hit C: C moves, and no two grains overlap by more than a contact does.
+    assert!(w.velocities()[c].x > 0.1 * v, "{:?}", w.velocities());
+    let p = w.positions();
+    for (i, j) in [(a, b), (b, c)] {
+        let gap = (p[j] - p[i]).length() - 2.0 * R;
+        assert!(
+            gap > -0.1 * R,
+            "grains {i} and {j} overlap by {:.2} R",
+            -gap / R
+        );
+    }
+}

@@ -145,21 +145,28 @@ impl MultiRateClassifier {
                     hit[i] = true;
                 }
             }
-            let v_new = self
-                .queries
-                .iter()
-                .filter(|&&i| hit[i as usize])
-                .map(|&i| g.vel[i as usize].length())
-                .fold(v_kick, f64::max);
-            if v_new <= v_kick {
+            // A candidate that can reach something is contact-active: from now on a target,
+            // which may be kicked as hard as any contact-active grain (2 v_kick), so the next
+            // pass must see whether a remaining candidate lies within that reach. (Leaving it
+            // a query with its own reach let a grain hit in mid-step fly into a free neighbour
+            // that the flight integrator then moved through it: a 57 % overlap in a 2 cm run.)
+            let mut changed = false;
+            for &i in &self.queries {
+                if hit[i as usize] {
+                    self.roles[i as usize] = Role::Target;
+                    v_kick = v_kick.max(g.vel[i as usize].length());
+                    changed = true;
+                }
+            }
+            self.queries.retain(|&i| !hit[i as usize]);
+            if !changed || self.queries.is_empty() {
                 break;
             }
-            v_kick = v_new;
         }
         self.free.clear();
         self.active.clear();
         for &i in &store.awake {
-            if self.roles[i as usize] == Role::Query && !hit[i as usize] {
+            if self.roles[i as usize] == Role::Query {
                 self.free.push(i);
                 // The driver moves it after this advance.
                 store.moved_nlist.mark(i);
