@@ -5,7 +5,7 @@
 //!   different order);
 //! - no grain lost or buried: the snapshot holds every grain, inside the period and above the
 //!   floor, no contact overlapped past the run-time stop bound (half a radius), and an overlap past
-//!   the soft-spring bound of DESIGN section 11 (5% of the summed radii) is reported with its fix;
+//!   the soft-spring bound (6 % of the summed radii, from the stiffness study) is reported with its fix;
 //! - determinism: same seed, same `series.csv` and `profiles.csv`, byte for byte, with 1 and 2
 //!   worker threads (the wall-time column excepted);
 //! - resume: a run stopped with `--stop-at` and continued with `--resume` writes exactly the files of
@@ -108,7 +108,7 @@ fn the_air_loses_exactly_the_momentum_the_grains_gain() {
         );
     }
     // The run never stopped on an overlap (the hard bound is half a radius, a quarter of the
-    // summed radii), and an overlap past the soft-spring bound (5%) was reported with its fix.
+    // summed radii), and an overlap past the soft-spring bound (6 %) was reported with its fix.
     let worst = s["worst_overlap_ratio"].as_f64().unwrap();
     assert!(
         worst > 0.0 && worst < 0.25,
@@ -121,7 +121,7 @@ fn the_air_loses_exactly_the_momentum_the_grains_gain() {
         .any(|w| w.as_str().unwrap().contains("raise dem.k_n"));
     assert_eq!(
         warned,
-        worst > 0.05,
+        worst > sim_driver::job::SOFT_SPRING_BOUND,
         "worst overlap {worst}, warnings {}",
         s["warnings"]
     );

@@ -11,7 +11,7 @@
 //!     gamma_t: 0.0,                  // LAMMPS's tangential damping (1/s)
 //!     rolling: None,                 // or ElasticPlastic(mu_r: 0.1, damping_ratio: 0.0) (Ai et al. 2011)
 //!     dt: None,                      // Some(2e-7): default t_c / steps_per_contact
-//!     steps_per_contact: 20.0,       // the default dt is t_c / this (the accuracy budget)
+//!     steps_per_contact: 10.0,       // the default dt is t_c / this (the accuracy budget)
 //!     min_steps_per_contact: 5.0,    // dt may not exceed t_c / this (stability, refused above)
 //!     sleeping: (enabled: true, speed: 1e-3, time: 2e-3, wake_speed: 1e-2),
 //!     broad_phase: Grid,             // or Bvh
@@ -64,11 +64,12 @@ pub struct DemConfig {
     /// bound in the message; one past the accuracy budget t_c/[`ACCURACY_STEPS`](crate::ACCURACY_STEPS) runs with
     /// [`DemParams::step_warning`](crate::DemParams::step_warning).
     pub dt: Option<f64>,
-    /// The default step Δt2 = t_c / `steps_per_contact` when `dt` is unset (default: `20.0`).
-    /// DESIGN section 3: the step is set by accuracy. `aeolian tradeoff --stage dem` measures the
-    /// head-on restitution and contact-time errors (t_c/20: 0.15 % and 0.37 %; t_c/10: 0.43 % and
-    /// 0.95 %, the largest within the 1 % budget), and `--stage stiffness` what the step changes in
-    /// the splash and the coupled run.
+    /// The default step Δt2 = t_c / `steps_per_contact` when `dt` is unset (default: `10.0`, the
+    /// largest step within the 1 % budget; until 2026-12-17 `20.0`). DESIGN section 3: the step is
+    /// set by accuracy. `aeolian tradeoff --stage dem` measures the head-on restitution and
+    /// contact-time errors (t_c/20: 0.15 % and 0.37 %; t_c/10: 0.43 % and 0.95 %), and `--stage
+    /// stiffness` what the step changes in the splash and the coupled run: nothing the errors of
+    /// four 2 cm runs resolve from t_c/40 to t_c/5 (docs/tradeoff.md, "stiffness").
     pub steps_per_contact: f64,
     /// The refusal: Δt2 ≤ t_c / `min_steps_per_contact`, ≥ [`MIN_STEPS_PER_CONTACT_FLOOR`]
     /// (default: `5.0`). DESIGN section 3: the refusal is set by stability, with a margin: a
@@ -110,7 +111,7 @@ impl Default for DemConfig {
             gamma_t: 0.0,
             rolling: RollingConfig::None,
             dt: None,
-            steps_per_contact: 20.0,
+            steps_per_contact: 10.0,
             min_steps_per_contact: 5.0,
             sleeping: SleepingConfig::default(),
             broad_phase: BroadPhaseKind::Grid,
@@ -138,7 +139,7 @@ impl DemConfig {
             gamma_t: 0.0,
             rolling: RollingConfig::None,
             dt: Some(5.0e-7),
-            steps_per_contact: 20.0,
+            steps_per_contact: 10.0,
             min_steps_per_contact: 5.0,
             sleeping: SleepingConfig {
                 enabled: false,

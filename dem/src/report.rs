@@ -20,7 +20,7 @@ pub struct AdvanceReport {
     /// Grain-steps integrated (Σ over sub-steps of the grains integrated).
     pub particle_steps: u64,
     /// Largest overlap / (R_i + R_j) met in any contact during the advance (the soft-spring check
-    /// of DESIGN section 11 warns above 5% of D̄, i.e. 0.05 here for equal grains).
+    /// of the driver warns above 6 %, the threshold of the stiffness study).
     pub worst_overlap_ratio: f64,
     /// Neighbour-list builds (the first one of an advance included when the active set changed).
     pub rebuilds: u32,

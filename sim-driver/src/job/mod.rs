@@ -34,7 +34,7 @@ pub use files::{
     write_outputs,
 };
 use report::splash_coverage_warning;
-pub use report::{RunReport, soft_spring_warning, summarize};
+pub use report::{RunReport, SOFT_SPRING_BOUND, soft_spring_warning, summarize};
 
 /// One row of `series.csv`.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]

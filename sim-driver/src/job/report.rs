@@ -25,13 +25,21 @@ pub(crate) fn splash_coverage_warning(c: crate::bed_model::CoverageCounts) -> Op
     ))
 }
 
-/// DESIGN section 11, soft springs: a warning when the largest overlap of the run exceeded 5% of
-/// the pair's summed radii, with the stiffness that would have kept it at 5%. At a given impact
-/// speed the peak overlap scales as `k^(-1/2)` for the linear law (`δ = v √(m*/k)`) and as
-/// `E^(-2/5)` for Hertz (`δ ∝ (m* v² / E*)^(2/5)`), so the fix is the stiffness times
-/// `(worst / 5%)^2`, or the modulus times `(worst / 5%)^(5/2)`.
+/// The largest overlap (a fraction of the pair's summed radii) at which the stiffness study saw
+/// no observable move (DESIGN section 3: the soft-spring warning's threshold comes from it).
+/// `aeolian tradeoff --stage stiffness` (docs/tradeoff.md, 2026-12-17): at k_n = 600 N/m the
+/// runs' largest overlap was 0.057 and the splash, flux, q/m, field and layer height stayed within
+/// the noise of a 2 kN/m reference; at 200 N/m (0.099) q/m moved by 25 % (5 standard errors).
+/// Until then the bound was DESIGN section 11's 5 %.
+pub const SOFT_SPRING_BOUND: f64 = 0.06;
+
+/// DESIGN section 11, soft springs: a warning when the largest overlap of the run exceeded
+/// [`SOFT_SPRING_BOUND`] of the pair's summed radii, with the stiffness that would have kept it
+/// there. At a given impact speed the peak overlap scales as `k^(-1/2)` for the linear law
+/// (`δ = v √(m*/k)`) and as `E^(-2/5)` for Hertz (`δ ∝ (m* v² / E*)^(2/5)`), so the fix is the
+/// stiffness times `(worst / bound)^2`, or the modulus times `(worst / bound)^(5/2)`.
 pub fn soft_spring_warning(params: &SceneParams, worst_overlap_ratio: f64) -> Option<String> {
-    const BOUND: f64 = 0.05;
+    const BOUND: f64 = SOFT_SPRING_BOUND;
     if worst_overlap_ratio <= BOUND {
         return None;
     }
@@ -157,9 +165,9 @@ mod tests {
     #[test]
     fn the_soft_spring_warning_names_the_stiffness_that_fixes_the_overlap() {
         let linear = params(&[]);
-        assert_eq!(soft_spring_warning(&linear, 0.05), None);
+        assert_eq!(soft_spring_warning(&linear, SOFT_SPRING_BOUND), None);
         // Twice the bound: the linear overlap falls as k^(-1/2), so four times the 2 kN/m default.
-        let warning = soft_spring_warning(&linear, 0.1).unwrap();
+        let warning = soft_spring_warning(&linear, 2.0 * SOFT_SPRING_BOUND).unwrap();
         assert!(
             warning.contains("from 2000 to at least 8.000e3 N/m"),
             "{warning}"
@@ -167,7 +175,7 @@ mod tests {
 
         let hertz = params(&["dem.normal_law=Hertz(youngs_modulus: 1e8)"]);
         // Hertz: δ ∝ E^(-2/5), so 2^(5/2) = 5.657 times the modulus.
-        let warning = soft_spring_warning(&hertz, 0.1).unwrap();
+        let warning = soft_spring_warning(&hertz, 2.0 * SOFT_SPRING_BOUND).unwrap();
         assert!(
             warning.contains("from 1.000e8 to at least 5.657e8 Pa"),
             "{warning}"

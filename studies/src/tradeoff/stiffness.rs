@@ -12,9 +12,10 @@
 //! observables is measured here, against one reference: the scene's `k_n` at `t_c/40`.
 //!
 //! - **Step series** at the scene's `k_n`: `Δt2 = t_c/20, t_c/10, t_c/5` (quick: the scene's).
-//! - **Stiffness series** at the scene's step `t_c/20`: `k_n` × 0.3, 0.1, 0.03 (2000 → 600, 200
+//! - **Stiffness series** at the scene's step (`t_c/10`): `k_n` × 0.3, 0.1, 0.03 (2000 → 600, 200
 //!   and 60 N/m; quick: × 0.1).
-//! - **Both at once**: `k_n` × 0.1 at `t_c/10` (the full stage only).
+//! - **Both at once**: `k_n` × 0.1 at `t_c/10` (the full stage only, when the scene's step is not
+//!   already `t_c/10`).
 //!
 //! For each setting, with the same seeds:
 //!
@@ -147,19 +148,22 @@ pub fn settings(ctx: &Context<'_>) -> (Setting, Vec<Setting>) {
     let mut list = if ctx.quick {
         vec![step(n), stiffness(0.1)]
     } else {
-        vec![
+        let mut list = vec![
             step(20.0),
             step(10.0),
             step(5.0),
             stiffness(0.3),
             stiffness(0.1),
             stiffness(0.03),
-            Setting {
+        ];
+        if n != 10.0 {
+            list.push(Setting {
                 method: BOTH,
                 k_n: 0.1 * k,
                 steps_per_contact: 10.0,
-            },
-        ]
+            });
+        }
+        list
     };
     // The scene's own step belongs to the step series once.
     list.dedup();
