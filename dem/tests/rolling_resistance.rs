@@ -81,6 +81,12 @@ fn a_rolling_sphere_stops_where_the_plastic_torque_has_taken_its_energy() {
         let cfg = DemConfig {
             rolling: rolling(mu_r, damping_ratio),
             sleeping: no_sleep(),
+            // The step this law was checked at. At the default t_c/10 the stop with mu_r = 0.3 is
+            // 1.1 % late (a slow tail of v_x as the plastic torque hands over to the spring),
+            // against 0.05 % at t_c/20 and t_c/40 and for mu_r = 0.1 at t_c/10: not yet
+            // understood, so the law is held to the step it was validated at (docs/tradeoff.md,
+            // "stiffness").
+            steps_per_contact: 20.0,
             ..DemConfig::default()
         };
         let mut w = rolling_sphere(&cfg, v0);

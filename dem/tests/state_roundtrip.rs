@@ -79,6 +79,9 @@ fn settling_params() -> DemParams {
             time: 2e-4,
             wake_speed: 5e-2,
         },
+        // The scenarios are timed in steps (the bed still lively at the snapshot, asleep in part
+        // by the end) at the step they were written for.
+        steps_per_contact: 20.0,
         ..DemConfig::default()
     };
     DemParams::new(&cfg, &scene(R, R)).unwrap()
