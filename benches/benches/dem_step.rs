@@ -8,6 +8,12 @@
 //! `dem_broad_phase/10k` times one neighbour search of the same bed by each broad phase (what a
 //! rebuild costs): from scratch, incrementally after every grain moved, and with the bed asleep
 //! and only the 100 top grains awake (the rebuilds of a saltation run).
+//! `dem_coupled/5cm` times what the coupled run asks of the DEM on the 5 cm strip (issue 13, item
+//! 4): the scene's settled bed asleep, its top 300 grains awake and ringing, a dozen grains
+//! impacting at 1–3 m/s, and `FLIGHT_STEPS` flight steps of `World::advance` with a toy driver
+//! (a drag-like force, ballistic flight of the free grains), so the active set changes between
+//! flight steps (grains wake, fall asleep, land and lift off) as in a run; at the default
+//! stiffness and at `dem.k_n = 200`, `dem.min_steps_per_contact = 10`, on 1 and 2 threads.
 //! Particle-steps/s = 10 000 × 100 / (time per iteration). The data file is read with a minimal
 //! private parser (the scene reader lives in `sim-driver`); `AEOLIAN_BED10K` overrides its path.
 
@@ -191,5 +197,116 @@ fn dem_broad_phase(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, dem_step, dem_broad_phase);
+/// Flight steps per iteration of `dem_coupled/5cm` (10 ms of a run: long enough for the active
+/// set to change many times, short enough to keep the group under a minute).
+const FLIGHT_STEPS: usize = 100;
+
+/// The 5 cm strip's DEM parameters (the default scene, `domain.length = 0.05`, and `extra`
+/// overrides), its flight step, and the world after the splash settling and a disturbance: the
+/// top 300 grains awake with random velocities of a few cm/s, 12 grains fired into the bed, and
+/// 50 flight steps so that the active set is in its coupled-run state.
+fn coupled_world(extra: &[&str]) -> (dem::DemParams, f64, dem::WorldState) {
+    use rand::{Rng, SeedableRng};
+    let mut scene = sim_driver::scene::Scene::load(None).expect("default scene");
+    let mut overrides = vec!["domain.length=0.05".to_string()];
+    overrides.extend(extra.iter().map(|s| s.to_string()));
+    scene.apply_overrides(&overrides).expect("overrides");
+    let params = scene.validate().expect("scene");
+    let bed = sim_driver::splash_shot::settle(&params).expect("settled bed");
+    let mut w = World::from_state(params.dem.clone(), bed.state).expect("restore");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+    let mut order: Vec<usize> = (0..w.len()).collect();
+    order.sort_by(|&a, &b| w.positions()[b].y.total_cmp(&w.positions()[a].y));
+    for &i in &order[..300] {
+        w.wake(i);
+        w.velocities_mut()[i] =
+            DVec2::new(rng.random_range(-0.03..0.03), rng.random_range(-0.03..0.03));
+    }
+    let length = params.dem.scene().length;
+    let r = 0.5 * bed.mean_diameter;
+    for k in 0..12 {
+        let x = (k as f64 + rng.random_range(0.2..0.8)) * length / 12.0;
+        let speed = rng.random_range(1.0..3.0);
+        let angle = rng.random_range(10.0_f64..30.0).to_radians();
+        let y = bed.top + r + rng.random_range(1e-4..2e-3);
+        w.add_grain(
+            Grain::at_rest(DVec2::new(x, y), r)
+                .with_velocity(speed * DVec2::new(angle.cos(), -angle.sin())),
+        )
+        .expect("impactor");
+    }
+    let dt1 = params.flight.dt;
+    let mut force = Vec::new();
+    for _ in 0..50 {
+        toy_flight_step(&mut w, dt1, &mut force);
+    }
+    (params.dem, dt1, w.state())
+}
+
+/// One flight step of a toy driver (as `dem/tests/state_roundtrip.rs`): a drag-like force towards
+/// a 2 m/s wind on the awake grains without contact, the advance, then ballistic flight.
+fn toy_flight_step(w: &mut World, dt1: f64, force: &mut Vec<DVec2>) -> usize {
+    let n = w.len();
+    force.clear();
+    force.resize(n, DVec2::ZERO);
+    for i in 0..n {
+        if !w.is_asleep(i) && w.contact_counts()[i] == 0 {
+            let m = w.masses()[i];
+            force[i] = m / 0.05 * (DVec2::new(2.0, 0.0) - w.velocities()[i]);
+        }
+    }
+    let rep = w
+        .advance(dt1, force, dem::AdvanceMode::MultiRate)
+        .expect("advance");
+    let g = w.params().gravity();
+    for i in w.free_grains().to_vec() {
+        let i = i as usize;
+        let (p, v, m) = (w.positions()[i], w.velocities()[i], w.masses()[i]);
+        let a = g + force[i] / m;
+        w.set_free_grain(i, p + v * dt1 + 0.5 * a * dt1 * dt1, v + a * dt1)
+            .expect("free grain");
+    }
+    let _ = w.drain_impacts().count();
+    let _ = w.drain_contact_ends().count();
+    let _ = w.drain_rests().count();
+    rep.contact_active
+}
+
+fn dem_coupled(c: &mut Criterion) {
+    let mut g = c.benchmark_group("dem_coupled/5cm");
+    g.sample_size(10)
+        .warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_secs(5));
+    for (name, extra) in [
+        ("default", &[][..]),
+        ("soft", &["dem.k_n=200", "dem.min_steps_per_contact=10"][..]),
+    ] {
+        let (params, dt1, state) = coupled_world(extra);
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            g.bench_function(format!("{name}/t{threads}"), |b| {
+                b.iter_batched(
+                    || World::from_state(params.clone(), state.clone()).expect("restore"),
+                    |mut w| {
+                        pool.install(|| {
+                            let mut force = Vec::new();
+                            let mut active = 0;
+                            for _ in 0..FLIGHT_STEPS {
+                                active += toy_flight_step(&mut w, dt1, &mut force);
+                            }
+                            black_box(active)
+                        })
+                    },
+                    criterion::BatchSize::LargeInput,
+                )
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, dem_step, dem_broad_phase, dem_coupled);
 criterion_main!(benches);

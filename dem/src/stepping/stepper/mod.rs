@@ -32,6 +32,7 @@
 
 mod exchange;
 mod neighbour_list;
+mod requery;
 mod run;
 
 use crate::contact::{NormalLaw, RollingLaw, TangentialLaw, rolling_inertia};
@@ -108,6 +109,15 @@ pub(crate) struct ContactStepper<N: NormalLaw, T: TangentialLaw, R: RollingLaw> 
     cursor: Vec<u32>,
     counts: Vec<u32>,
     woken: Vec<u32>,
+    /// World-indexed: the reference position of each grain of the working set (see
+    /// `requery.rs`): where a mobile grain was last queried, a sleeping grain's position.
+    ref_pos: Vec<DVec2>,
+    // Partial-rebuild scratch (world-indexed marks, the re-queried and kept grains, grid output).
+    mark: Vec<u8>,
+    q_mobile: Vec<u32>,
+    q_asleep: Vec<u32>,
+    kept: Vec<u32>,
+    found: Vec<[u32; 2]>,
     /// Contact impulse of the half kicks that grains joining mid-run get in `build` (N s); moved
     /// into the run's report.
     build_impulse: DVec2,
@@ -158,6 +168,12 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
             cursor: Vec::new(),
             counts: Vec::new(),
             woken: Vec::new(),
+            ref_pos: Vec::new(),
+            mark: Vec::new(),
+            q_mobile: Vec::new(),
+            q_asleep: Vec::new(),
+            kept: Vec::new(),
+            found: Vec::new(),
             build_impulse: DVec2::ZERO,
         }
     }

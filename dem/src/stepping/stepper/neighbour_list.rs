@@ -3,6 +3,7 @@
 //! store), the pass order and the accumulator slots of the cross-chunk shares.
 
 use super::ContactStepper;
+use super::requery::near_image;
 use crate::broad_phase::{PairQuery, Role};
 use crate::contact::{
     NormalLaw, RollingLaw, TangentialLaw, reduced_mass, reduced_radius, rolling_inertia_wall,
@@ -19,17 +20,19 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
     /// Builds the working set and neighbour list for the mobile grains `mobile` (world ids,
     /// ascending), carrying the contact history over from the previous list. With `kick` (a build
     /// in the middle of a run), grains new to the set get the half kick and drift they missed.
+    /// With `patch`, only the grains whose reference changed are searched when that is cheaper
+    /// (`requery.rs`); the list is the same either way, for the same references.
     pub(super) fn build(
         &mut self,
         store: &mut WorldStorage,
         mobile: &[u32],
         plan: &RunPlan<'_>,
         kick: bool,
+        patch: bool,
     ) {
         let n_world = store.grains.len();
         let length = store.params.scene().length;
         let cell = store.params.cell_size();
-        let half_skin = 0.5 * store.params.skin();
 
         // Keep the old list for the history carry-over.
         std::mem::swap(&mut self.old_global, &mut self.global);
@@ -52,32 +55,18 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
             self.old_ws_of_world[g as usize] = k as u32;
         }
 
-        // Broad phase: mobile grains query, sleeping grains are targets, the rest is ignored.
-        let gr = &store.grains;
-        store.roles.clear();
-        store.roles.extend(
-            gr.asleep
-                .iter()
-                .map(|&s| if s { Role::Target } else { Role::Ignore }),
-        );
-        for &g in mobile {
-            store.roles[g as usize] = Role::Query;
+        self.ref_pos.resize(n_world, DVec2::ZERO);
+        // The pairs: from the previous list and a search for the few grains whose reference
+        // changed when that is exact and cheaper (see `requery.rs`), else a full broad phase.
+        let partial = patch
+            && self.valid
+            && !self.stale
+            && !store.positions_edited
+            && self.partial_pairs(store, mobile, old_n_mobile);
+        if !partial {
+            self.full_pairs(store, mobile);
         }
-        store.extents.clear();
-        store
-            .extents
-            .extend(gr.radius.iter().map(|r| r + half_skin));
-        let q = PairQuery {
-            length,
-            positions: &gr.pos,
-            extents: &store.extents,
-            roles: &store.roles,
-            queries: mobile,
-            max_extent: store.params.scene().r_max + half_skin,
-            moved: store.moved_nlist.hint(),
-        };
-        store.nlist_bp.find_pairs(&q, &mut self.pairs);
-        store.moved_nlist.clear();
+        let gr = &store.grains;
         store.positions_edited = false;
 
         // Working-set order: mobile grains by cell (row-major), then the sleeping grains they
@@ -93,17 +82,23 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
         self.keyed.extend(
             mobile
                 .iter()
-                .map(|&g| (key(gr.pos[g as usize]) | g as u64, g)),
+                .map(|&g| (key(self.ref_pos[g as usize]) | g as u64, g)),
         );
         self.keyed.sort_unstable();
         self.global.clear();
         self.global.extend(self.keyed.iter().map(|&(_, g)| g));
         self.n_mobile = self.global.len();
+        for &g in mobile {
+            self.ws_of_world[g as usize] = 0; // mobile
+        }
         self.keyed.clear();
         for p in &self.pairs {
             for &g in p {
-                if store.roles[g as usize] == Role::Target && self.ws_of_world[g as usize] == NONE {
+                // A sleeping partner, listed once (a restored world's first build may integrate a
+                // grain that fell asleep since the saved build: it is mobile).
+                if gr.asleep[g as usize] && self.ws_of_world[g as usize] == NONE {
                     self.ws_of_world[g as usize] = 0; // listed
+                    self.ref_pos[g as usize] = gr.pos[g as usize];
                     self.keyed.push((key(gr.pos[g as usize]) | g as u64, g));
                 }
             }
@@ -228,12 +223,13 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
         self.pair_code.clear();
         self.pair_code.resize(n_pairs, 0);
         for a in 0..n_mob {
-            let pa = gr.pos[self.global[a] as usize];
+            let pa = self.ref_pos[self.global[a] as usize];
             let ra = gr.radius[self.global[a] as usize];
             for p in self.row_start[a] as usize..self.row_start[a + 1] as usize {
                 let b = self.pair_b[p];
                 let gb = self.global[b as usize] as usize;
-                let dx = pa.x - gr.pos[gb].x;
+                let pb = self.ref_pos[gb];
+                let dx = pa.x - pb.x;
                 let image = if dx < -0.5 * length {
                     1
                 } else if dx > 0.5 * length {
@@ -241,10 +237,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
                 } else {
                     0
                 };
-                let d = DVec2::new(
-                    dx + [0.0, length, -length][image as usize],
-                    pa.y - gr.pos[gb].y,
-                );
+                let d = DVec2::new(dx + [0.0, length, -length][image as usize], pa.y - pb.y);
                 let touching = d.length_squared() < (ra + gr.radius[gb]).powi(2);
                 self.group[p] = match (touching, (b as usize) < n_mob) {
                     (true, true) => 0,
@@ -358,7 +351,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
             let gi = g as usize;
             if k < n_mob {
                 self.bodies.push(Body {
-                    pos: gr.pos[gi],
+                    pos: near_image(gr.pos[gi], self.ref_pos[gi], length),
                     vel: gr.vel[gi],
                     omega: gr.omega[gi],
                     radius: gr.radius[gi],
@@ -370,7 +363,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
                     inv_mass: gr.inv_mass[gi],
                     inv_inertia: gr.inv_inertia[gi],
                     theta: gr.theta[gi],
-                    build: gr.pos[gi],
+                    build: self.ref_pos[gi],
                     quiet: gr.quiet[gi] as f32,
                     flags: if gr.at_rest[gi] { AT_REST } else { 0 }
                         | if gr.wall_overlap[gi] >= 0.0 {
@@ -447,5 +440,41 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
             m.theta += b.omega * dt;
         }
         self.cursor = fresh;
+    }
+
+    /// The pairs of a full build (every mobile grain queried, its reference set to where it is),
+    /// into `self.pairs`.
+    fn full_pairs(&mut self, store: &mut WorldStorage, mobile: &[u32]) {
+        let length = store.params.scene().length;
+        let half_skin = 0.5 * store.params.skin();
+        // Broad phase: mobile grains query, sleeping grains are targets, the rest is ignored.
+        let gr = &store.grains;
+        store.roles.clear();
+        store.roles.extend(
+            gr.asleep
+                .iter()
+                .map(|&s| if s { Role::Target } else { Role::Ignore }),
+        );
+        for &g in mobile {
+            store.roles[g as usize] = Role::Query;
+        }
+        store.extents.clear();
+        store
+            .extents
+            .extend(gr.radius.iter().map(|r| r + half_skin));
+        let q = PairQuery {
+            length,
+            positions: &gr.pos,
+            extents: &store.extents,
+            roles: &store.roles,
+            queries: mobile,
+            max_extent: store.params.scene().r_max + half_skin,
+            moved: store.moved_nlist.hint(),
+        };
+        store.nlist_bp.find_pairs(&q, &mut self.pairs);
+        store.moved_nlist.clear();
+        for &g in mobile {
+            self.ref_pos[g as usize] = gr.pos[g as usize];
+        }
     }
 }

@@ -78,8 +78,10 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ErasedStepper for ContactSte
             && !self.stale
             && !store.positions_edited
             && self.mobile_ids.as_slice() == plan.active;
+        // A changed set is patched (`requery.rs`); a grain past half a skin rebuilds in full,
+        // which gives every grain its whole skin again.
         if !same_set || self.refresh(store, c.half_skin_sq) {
-            self.build(store, plan.active, plan, false);
+            self.build(store, plan.active, plan, false, !same_set);
             rep.rebuilds += 1;
         } else {
             let gravity = store.params.gravity();
@@ -104,7 +106,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ErasedStepper for ContactSte
         if self.chunk_outputs.iter().any(|s| s.rebuild) {
             self.write_back(store);
             let mobile = self.mobile_ids.clone();
-            self.build(store, &mobile, plan, false);
+            self.build(store, &mobile, plan, false, false);
             rep.rebuilds += 1;
         }
         for s in 0..plan.steps {
@@ -129,7 +131,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ErasedStepper for ContactSte
             if !last && (drift_rebuild || wake_rebuild || !self.woken.is_empty()) {
                 self.write_back(store);
                 let mobile = self.next_mobile();
-                self.build(store, &mobile, plan, true);
+                self.build(store, &mobile, plan, true, !drift_rebuild);
                 rep.rebuilds += 1;
                 rep.contact_active = rep.contact_active.max(self.n_mobile);
             }
@@ -241,7 +243,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ErasedStepper for ContactSte
                 steps: 0,
                 dt: store.params.dt(),
             };
-            self.build(store, mobile, &plan, false);
+            self.build(store, mobile, &plan, false, false);
             for (&g, &p) in mobile.iter().zip(&now) {
                 store.grains.pos[g as usize] = p;
             }
