@@ -9,7 +9,7 @@
 //! rebuild costs): from scratch, incrementally after every grain moved, and with the bed asleep
 //! and only the 100 top grains awake (the rebuilds of a saltation run).
 //! `dem_coupled/5cm` times what the coupled run asks of the DEM on the 5 cm strip (issue 13, item
-//! 4): the scene's settled bed asleep, its top 300 grains awake and ringing, a dozen grains
+//! 4): the scene's settled bed asleep, its top 300 grains awake and ringing, a few grains
 //! impacting at 1–3 m/s, and `FLIGHT_STEPS` flight steps of `World::advance` with a toy driver
 //! (a drag-like force, ballistic flight of the free grains), so the active set changes between
 //! flight steps (grains wake, fall asleep, land and lift off) as in a run; at the default
@@ -197,16 +197,18 @@ fn dem_broad_phase(c: &mut Criterion) {
     g.finish();
 }
 
-/// Flight steps per iteration of `dem_coupled/5cm` (10 ms of a run: long enough for the active
-/// set to change many times, short enough to keep the group under a minute).
-const FLIGHT_STEPS: usize = 100;
+/// Flight steps per iteration of `dem_coupled/5cm` (2 ms of a run: long enough for the active
+/// set to change many times, short enough to keep the group near a minute).
+const FLIGHT_STEPS: usize = 20;
+/// Grains fired into the bed in the setup (a dozen woke nearly the whole strip at once).
+const IMPACTORS: usize = 4;
 
 /// The 5 cm strip's DEM parameters (the default scene, `domain.length = 0.05`, and `extra`
 /// overrides), its flight step, and the world after the splash settling and a disturbance: the
-/// top 300 grains awake with random velocities of a few cm/s, 12 grains fired into the bed, and
+/// top 300 grains awake with random velocities of a few mm/s, `IMPACTORS` grains fired into the bed, and
 /// 50 flight steps so that the active set is in its coupled-run state.
 fn coupled_world(extra: &[&str]) -> (dem::DemParams, f64, dem::WorldState) {
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
     let mut scene = sim_driver::scene::Scene::load(None).expect("default scene");
     let mut overrides = vec!["domain.length=0.05".to_string()];
     overrides.extend(extra.iter().map(|s| s.to_string()));
@@ -219,13 +221,15 @@ fn coupled_world(extra: &[&str]) -> (dem::DemParams, f64, dem::WorldState) {
     order.sort_by(|&a, &b| w.positions()[b].y.total_cmp(&w.positions()[a].y));
     for &i in &order[..300] {
         w.wake(i);
-        w.velocities_mut()[i] =
-            DVec2::new(rng.random_range(-0.03..0.03), rng.random_range(-0.03..0.03));
+        w.velocities_mut()[i] = DVec2::new(
+            rng.random_range(-0.005..0.005),
+            rng.random_range(-0.005..0.005),
+        );
     }
     let length = params.dem.scene().length;
     let r = 0.5 * bed.mean_diameter;
-    for k in 0..12 {
-        let x = (k as f64 + rng.random_range(0.2..0.8)) * length / 12.0;
+    for k in 0..IMPACTORS {
+        let x = (k as f64 + rng.random_range(0.2..0.8)) * length / IMPACTORS as f64;
         let speed = rng.random_range(1.0..3.0);
         let angle = rng.random_range(10.0_f64..30.0).to_radians();
         let y = bed.top + r + rng.random_range(1e-4..2e-3);
@@ -237,9 +241,16 @@ fn coupled_world(extra: &[&str]) -> (dem::DemParams, f64, dem::WorldState) {
     }
     let dt1 = params.flight.dt;
     let mut force = Vec::new();
+    let mut active = 0;
     for _ in 0..50 {
-        toy_flight_step(&mut w, dt1, &mut force);
+        active += toy_flight_step(&mut w, dt1, &mut force);
     }
+    eprintln!(
+        "dem_coupled/5cm {extra:?}: {} grains, {} awake, {} sub-stepped per flight step on average",
+        w.len(),
+        w.len() - w.asleep_count(),
+        active / 50
+    );
     (params.dem, dt1, w.state())
 }
 
