@@ -12,7 +12,8 @@
 //! order of the list (the working set sorted by cell at the build, cut into fixed chunks).
 //! Floating-point addition is not associative, so a list built at another moment would change the
 //! last bits of the forces, and a chaotic granular flow amplifies them within a few thousand
-//! steps. The list is a pure function of the positions at its build and of which grains were
+//! steps. The list is a pure function of the grains' reference positions (where each was last
+//! searched, its "build position") and of which grains were
 //! integrated and asleep, so the state saves those (the build positions of the integrated grains)
 //! and the restored world builds its list again from them: the same pairs, pass order and chunks.
 //! (The alternative, summing every grain's forces in a canonical order, would give up the chunked,

@@ -50,9 +50,11 @@ pub(crate) trait ErasedStepper: Send {
 ///
 /// A step's force sums run in the order of the neighbour list (working set sorted by cell at the
 /// build, fixed chunks), so a restored world continues bit-identically only if its list is the
-/// one the original had. The list is a pure function of the positions at its build, the set of
-/// integrated grains and the sleeping ones: saving that set and those positions, and building
-/// again from them, gives the same list, pass order and chunking, hence the same sums. The contact
+/// one the original had. The list is a pure function of each integrated grain's reference
+/// position (where it was last searched: a full build searches all, a patched one only the grains
+/// that changed, see `stepper/requery.rs`), the set of integrated grains and the sleeping ones:
+/// saving that set and those positions, and building again from them in full, gives the same
+/// list, pass order and chunking, hence the same sums. The contact
 /// states are carried by pair identity (world ids), so they land in the right slots whatever the
 /// order. Non-touching pairs need no saving: a released contact equals a fresh one (the
 /// [`TangentialLaw::release`](crate::contact::TangentialLaw::release) contract: the history is

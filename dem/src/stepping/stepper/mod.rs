@@ -25,7 +25,9 @@
 //! chunk boundaries (no allocation per step).
 //!
 //! The files, each using only the ones before it: this one (the stepper's arrays and the small
-//! helpers every part needs), `neighbour_list.rs` (the build of the working set and the list),
+//! helpers every part needs), `requery.rs` (the pairs of a patched list: the previous list's,
+//! and a search for the grains whose reference changed), `neighbour_list.rs` (the build of the
+//! working set and the list),
 //! `exchange.rs` (copying grains between the world and the working set, turning the chunks'
 //! events into the world's), `run.rs` (a run: the passes in order, rebuilds, saving and
 //! restoring). The passes themselves are `../passes.rs`, the records `../records.rs`.
