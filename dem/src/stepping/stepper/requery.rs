@@ -32,12 +32,19 @@ const KEPT: u8 = 1;
 const REQUERY_MOBILE: u8 = 2;
 const REQUERY_ASLEEP: u8 = 3;
 
+/// A patch also re-queries every kept grain past this share of its half skin. Left at their old
+/// references, grains that had used most of their skin crossed it one after the other: with 1.0
+/// (in a first version that patched the drift rebuilds too) the 5 cm strip rebuilt for drift 29
+/// times per flight step instead of 2.2 (0–0.1 s, measured 2026-12-17); with 0.5 it does so as
+/// often as without patches (2.4).
+const REQUERY_DRIFT: f64 = 0.5;
+
 /// A partial rebuild re-queries each grain of `Q` against every kept mobile grain by brute force
 /// (the kept grains are not at their references, so the grid cannot answer for them): it pays
 /// while |Q| is small against the working set. Past this share of the mobile grains, plus a few,
-/// a full build is cheaper. On the 5 cm strip a partial rebuild re-queries 1–3 grains in nine
-/// cases out of ten (measured 2026-12-17); the bound only matters for the rare mass changes.
-const REQUERY_DRIFT: f64 = 0.5;
+/// a full build is cheaper. On the 5 cm strip (0–0.1 s, measured 2026-12-17 with counters) a
+/// patch re-queried 2.4 grains on average (3.7 at k_n = 200 N/m) and none of 2 300 patches hit
+/// the bound: it only matters for the rare mass changes.
 const MAX_REQUERY_SHARE: usize = 8;
 const MAX_REQUERY_MIN: usize = 16;
 
@@ -56,9 +63,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
         let n_world = gr.len();
         let length = store.params.scene().length;
         let half_skin = 0.5 * store.params.skin();
-        // A grain past this share of its half skin is re-queried too: left at its old reference
-        // it would soon force a full rebuild on its own (a full rebuild, which the passes ask for
-        // when a grain crosses half a skin, starts every grain afresh).
+        // Past half its budget a kept grain is re-queried too (see `REQUERY_DRIFT`).
         let far_sq = (REQUERY_DRIFT * half_skin).powi(2);
         self.mark.resize(n_world, 0);
         self.q_mobile.clear();
