@@ -207,7 +207,7 @@ const IMPACTORS: usize = 4;
 /// overrides), its flight step, and the world after the splash settling and a disturbance: the
 /// top 300 grains awake with random velocities of a few mm/s, `IMPACTORS` grains fired into the bed, and
 /// 50 flight steps so that the active set is in its coupled-run state.
-fn coupled_world(extra: &[&str]) -> (dem::DemParams, f64, dem::WorldState) {
+fn coupled_world(extra: &[&str]) -> (DemParams, f64, dem::WorldState) {
     use rand::{RngExt, SeedableRng};
     let mut scene = sim_driver::scene::Scene::load(None).expect("default scene");
     let mut overrides = vec!["domain.length=0.05".to_string()];
