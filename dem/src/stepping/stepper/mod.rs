@@ -25,13 +25,16 @@
 //! chunk boundaries (no allocation per step).
 //!
 //! The files, each using only the ones before it: this one (the stepper's arrays and the small
-//! helpers every part needs), `neighbour_list.rs` (the build of the working set and the list),
+//! helpers every part needs), `requery.rs` (the pairs of a patched list: the previous list's,
+//! and a search for the grains whose reference changed), `neighbour_list.rs` (the build of the
+//! working set and the list),
 //! `exchange.rs` (copying grains between the world and the working set, turning the chunks'
 //! events into the world's), `run.rs` (a run: the passes in order, rebuilds, saving and
 //! restoring). The passes themselves are `../passes.rs`, the records `../records.rs`.
 
 mod exchange;
 mod neighbour_list;
+mod requery;
 mod run;
 
 use crate::contact::{NormalLaw, RollingLaw, TangentialLaw, rolling_inertia};
@@ -108,6 +111,15 @@ pub(crate) struct ContactStepper<N: NormalLaw, T: TangentialLaw, R: RollingLaw> 
     cursor: Vec<u32>,
     counts: Vec<u32>,
     woken: Vec<u32>,
+    /// World-indexed: the reference position of each grain of the working set (see
+    /// `requery.rs`): where a mobile grain was last queried, a sleeping grain's position.
+    ref_pos: Vec<DVec2>,
+    // Partial-rebuild scratch (world-indexed marks, the re-queried and kept grains, grid output).
+    mark: Vec<u8>,
+    q_mobile: Vec<u32>,
+    q_asleep: Vec<u32>,
+    kept: Vec<u32>,
+    found: Vec<[u32; 2]>,
     /// Contact impulse of the half kicks that grains joining mid-run get in `build` (N s); moved
     /// into the run's report.
     build_impulse: DVec2,
@@ -158,6 +170,12 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
             cursor: Vec::new(),
             counts: Vec::new(),
             woken: Vec::new(),
+            ref_pos: Vec::new(),
+            mark: Vec::new(),
+            q_mobile: Vec::new(),
+            q_asleep: Vec::new(),
+            kept: Vec::new(),
+            found: Vec::new(),
             build_impulse: DVec2::ZERO,
         }
     }
