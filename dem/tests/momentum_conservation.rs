@@ -35,13 +35,15 @@ proptest! {
         let mut w = World::new(params);
         let offset = b_frac * (ra + rb);
         let (ma, mb) = (mass(ra), mass(rb));
-        w.add_grain(Grain { position: DVec2::new(0.02, 0.01), velocity: DVec2::new(v, 0.0), angular_velocity: wa,
+        w.add_grain(Grain { position: DVec2::new(0.02, 0.05), velocity: DVec2::new(v, 0.0), angular_velocity: wa,
                             radius: ra, density: None }).unwrap();
-        w.add_grain(Grain { position: DVec2::new(0.02 + (ra + rb) * 1.01, 0.01 + offset), velocity: DVec2::ZERO,
+        w.add_grain(Grain { position: DVec2::new(0.02 + (ra + rb) * 1.01, 0.05 + offset), velocity: DVec2::ZERO,
                             angular_velocity: wb, radius: rb, density: None }).unwrap();
         let p0 = w.velocities()[0] * ma + w.velocities()[1] * mb;
         let scale = ma * w.velocities()[0].length() + mb * w.velocities()[1].length();
         let mut touched = false;
+        // 10⁴ steps: up to 7 ms at t_c/10, in which a grain at 5 m/s flies 35 mm; they start 50 mm
+        // above the floor, which would add its impulse.
         for _ in 0..20 {
             w.run(500).unwrap();
             touched |= !w.events().impacts.is_empty();
