@@ -22,7 +22,7 @@ pub struct TradeoffArgs {
     #[command(flatten)]
     /// Scene, overrides, output folder.
     pub scene: SceneArgs,
-    /// The stage(s) to measure: `all`, or names separated by commas (bed, flight, wind, field, dem, run).
+    /// The stage(s) to measure: `all`, or names separated by commas (bed, flight, wind, field, dem, run, bed-model, stiffness).
     #[arg(long, default_value = "all", value_name = "NAME|all", value_parser = parse_stages)]
     pub stage: Stages,
     /// Smaller problems, fewer settings, short timing batches (CI: every stage in well under a
