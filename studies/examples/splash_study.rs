@@ -221,7 +221,7 @@ fn main() -> Result<()> {
             let d = 2.5e-4_f64;
             let sqrt_gd = (9.8 * d).sqrt();
             // Beladjine et al. (2007): 6 mm beads at 26 m/s, i.e. v/√(g d) = 107.
-            let v_hat = 26.0 / (9.8_f64 * 0.006).sqrt();
+            let v_hat = splash::beladjine_speed_ratio();
             let v_b = v_hat * sqrt_gd;
             let angles = SplashOptions {
                 speeds: vec![v_b],

@@ -59,6 +59,12 @@ pub const BELADJINE_A: f64 = 0.87;
 /// See [`BELADJINE_A`].
 pub const BELADJINE_B: f64 = 0.72;
 
+/// Beladjine et al.'s dimensionless impact speed `v/√(g d)`: 26 m/s on 6 mm beads (about 107),
+/// the speed their restitution, rebound angle and ejecta were measured at.
+pub fn beladjine_speed_ratio() -> f64 {
+    26.0 / (9.8_f64 * 0.006).sqrt()
+}
+
 /// The validated conditions of a splash experiment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SplashOptions {

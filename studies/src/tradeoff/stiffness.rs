@@ -44,18 +44,13 @@ use crate::Result;
 
 use super::run::{Deviation, ReplicaMean, RunResult, Strip, seeds, simulate, t_975};
 use super::{ChartSpec, Context, Point, StageReport};
-use crate::splash::{Condition, SampleMean, SplashOptions};
+use crate::splash::{Condition, SampleMean, SplashOptions, beladjine_speed_ratio};
 use sim_driver::scene::SceneParams;
 
 /// Shots per impact angle of the splash part (quick: 2).
 pub const SPLASH_SHOTS: u64 = 24;
 /// Impact angles of the splash part [degrees] (Beladjine et al.'s 10°, 40° and 90°).
 pub const SPLASH_ANGLES: [f64; 3] = [10.0, 40.0, 90.0];
-/// Dimensionless impact speed `v/√(g D̄)` of the splash part: Beladjine et al.'s 26 m/s on 6 mm
-/// beads.
-pub fn splash_speed_ratio() -> f64 {
-    26.0 / (9.8_f64 * 0.006).sqrt()
-}
 
 /// Method label: the step series at the scene's stiffness.
 pub const STEP: &str = "dt2 = t_c/n at the scene's k_n";
@@ -145,7 +140,7 @@ pub fn settings(ctx: &Context<'_>) -> (Setting, Vec<Setting>) {
         k_n: factor * k,
         steps_per_contact: n,
     };
-    let mut list = if ctx.quick {
+    let list = if ctx.quick {
         vec![step(n), stiffness(0.1)]
     } else {
         let mut list = vec![
@@ -165,8 +160,6 @@ pub fn settings(ctx: &Context<'_>) -> (Setting, Vec<Setting>) {
         }
         list
     };
-    // The scene's own step belongs to the step series once.
-    list.dedup();
     (reference, list)
 }
 
@@ -234,7 +227,7 @@ fn measure(ctx: &Context<'_>, setting: Setting, strip: &Strip) -> Result<Measure
     let splash_params = setting.apply(ctx.params, &["domain.length=0.02".to_string()])?;
     let d = splash_params.bed.sizes.mean_diameter();
     let options = SplashOptions {
-        speeds: vec![splash_speed_ratio() * (9.8_f64 * d).sqrt()],
+        speeds: vec![beladjine_speed_ratio() * (9.8_f64 * d).sqrt()],
         angles,
         repeat: ctx.pick(SPLASH_SHOTS, 2),
     };
