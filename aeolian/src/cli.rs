@@ -39,7 +39,7 @@ pub enum Command {
     /// summary.json, splash.svg.
     Splash(commands::splash::SplashArgs),
     /// Speed against accuracy for each stage and method, and where each method fails:
-    /// tradeoff.csv, tradeoff_<stage>.svg, summary.json.
+    /// tradeoff.csv, `tradeoff_<stage>.svg`, summary.json.
     Tradeoff(commands::tradeoff::TradeoffArgs),
 }
 

@@ -41,7 +41,7 @@ pub fn area_fraction_in_band(bed: &Bed, y0: f64, y1: f64) -> f64 {
 }
 
 /// Area fraction in horizontal bins of height `bin` from the floor to the top of the bed.
-/// Returns `(bin centre height [m], area fraction)` pairs.
+/// Returns `(bin centre height (m), area fraction)` pairs.
 pub fn area_fraction_profile(bed: &Bed, bin: f64) -> Vec<(f64, f64)> {
     let top = bed.top();
     let nbins = (top / bin).ceil().max(1.0) as usize;
@@ -80,7 +80,7 @@ pub fn bulk_packing_fraction(bed: &Bed) -> f64 {
     area_fraction_in_band(bed, y0, y1)
 }
 
-/// The bed surface height `y_s` [m] (DESIGN section 1): the height at which the area fraction,
+/// The bed surface height `y_s` (m) (DESIGN section 1): the height at which the area fraction,
 /// averaged along x in bins of a quarter mean diameter, first falls below half of the bulk value,
 /// scanning upward from the bulk band; linearly interpolated between bin centres.
 pub fn surface_height(bed: &Bed) -> f64 {

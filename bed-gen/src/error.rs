@@ -22,7 +22,7 @@ pub enum BedError {
     NoCandidate {
         /// Index the disk would have had.
         index: usize,
-        /// Its diameter [m].
+        /// Its diameter (m).
         diameter: f64,
         /// Disks placed so far.
         placed: usize,

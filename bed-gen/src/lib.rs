@@ -45,11 +45,11 @@ pub use size::{SizeDistribution, SizeParams};
 /// A bed: disk centres and radii in an x-periodic strip of length `length`, floor at `y = 0`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bed {
-    /// Period along x [m]; centres have `x` in `[0, length)`.
+    /// Period along x (m); centres have `x` in `[0, length)`.
     pub length: f64,
-    /// Disk centres [m].
+    /// Disk centres (m).
     pub centers: Vec<DVec2>,
-    /// Disk radii [m].
+    /// Disk radii (m).
     pub radii: Vec<f64>,
 }
 
@@ -78,7 +78,7 @@ impl Bed {
         self.radii.is_empty()
     }
 
-    /// Mean diameter `D̄` of the disks [m] (0 for an empty bed).
+    /// Mean diameter `D̄` of the disks (m) (0 for an empty bed).
     pub fn mean_diameter(&self) -> f64 {
         if self.is_empty() {
             0.0
@@ -87,7 +87,7 @@ impl Bed {
         }
     }
 
-    /// Highest point of any disk, `max(y + r)` [m].
+    /// Highest point of any disk, `max(y + r)` (m).
     pub fn top(&self) -> f64 {
         self.centers
             .iter()
@@ -100,9 +100,9 @@ impl Bed {
 /// What to generate: the strip, when to stop, and the sizes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BedSpec {
-    /// Period along x [m].
+    /// Period along x (m).
     pub length: f64,
-    /// Target depth [m]: disks are added while their resting centre lies at or below it.
+    /// Target depth (m): disks are added while their resting centre lies at or below it.
     pub depth: f64,
     /// Stop after this many disks instead (if it comes first).
     pub count: Option<usize>,

@@ -42,7 +42,7 @@ impl Default for SizeDistribution {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MonodisperseConfig {
-    /// Grain diameter [m] (default `2.5e-4`).
+    /// Grain diameter (m) (default `2.5e-4`).
     pub diameter: f64,
 }
 
@@ -56,9 +56,9 @@ impl Default for MonodisperseConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct UniformConfig {
-    /// Smallest diameter [m] (default `1.5e-4`).
+    /// Smallest diameter (m) (default `1.5e-4`).
     pub min: f64,
-    /// Largest diameter [m] (default `3.5e-4`).
+    /// Largest diameter (m) (default `3.5e-4`).
     pub max: f64,
 }
 
@@ -77,13 +77,13 @@ impl Default for UniformConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LognormalConfig {
-    /// Median diameter [m] (default `2.5e-4`).
+    /// Median diameter (m) (default `2.5e-4`).
     pub median: f64,
     /// Geometric standard deviation `exp(σ_ln d)`, > 1 (default `1.2`).
     pub gsd: f64,
-    /// Truncation: smallest diameter [m] (default `1.5e-4`).
+    /// Truncation: smallest diameter (m) (default `1.5e-4`).
     pub min: f64,
-    /// Truncation: largest diameter [m] (default `4.0e-4`).
+    /// Truncation: largest diameter (m) (default `4.0e-4`).
     pub max: f64,
 }
 
@@ -102,9 +102,9 @@ impl Default for LognormalConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BidisperseConfig {
-    /// Small diameter [m] (default `2.0e-4`).
+    /// Small diameter (m) (default `2.0e-4`).
     pub small: f64,
-    /// Large diameter [m] (default `3.0e-4`).
+    /// Large diameter (m) (default `3.0e-4`).
     pub large: f64,
     /// Number fraction of large grains, in [0, 1] (default `0.5`).
     pub large_fraction: f64,
@@ -127,7 +127,7 @@ impl Default for BidisperseConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TableConfig {
-    /// Class edges [m], strictly increasing, K + 1 values (default `[1.5e-4, 2.5e-4, 3.5e-4]`).
+    /// Class edges (m), strictly increasing, K + 1 values (default `[1.5e-4, 2.5e-4, 3.5e-4]`).
     pub diameters: Vec<f64>,
     /// Mass fraction of each class, K values, non-negative (default `[0.5, 0.5]`).
     pub mass_fractions: Vec<f64>,
@@ -379,7 +379,7 @@ fn table_class_quantile(lo: f64, hi: f64, u: f64) -> f64 {
 }
 
 impl SizeParams {
-    /// Draws one diameter [m].
+    /// Draws one diameter (m).
     pub fn sample(&self, rng: &mut impl rand::Rng) -> f64 {
         match &self.kind {
             Kind::Mono(d) => *d,
@@ -490,7 +490,7 @@ impl SizeParams {
         }
     }
 
-    /// Smallest possible diameter [m].
+    /// Smallest possible diameter (m).
     pub fn min_diameter(&self) -> f64 {
         match &self.kind {
             Kind::Mono(d) => *d,
@@ -513,7 +513,7 @@ impl SizeParams {
         }
     }
 
-    /// Largest possible diameter [m].
+    /// Largest possible diameter (m).
     pub fn max_diameter(&self) -> f64 {
         match &self.kind {
             Kind::Mono(d) => *d,
@@ -564,7 +564,7 @@ impl SizeParams {
         }
     }
 
-    /// Expected (number-mean) diameter [m].
+    /// Expected (number-mean) diameter (m).
     pub fn mean_diameter(&self) -> f64 {
         self.moment(1)
     }

@@ -13,7 +13,7 @@
 //!     dt: None,                      // Some(2e-7): default t_c / steps_per_contact
 //!     steps_per_contact: 10.0,       // the default dt is t_c / this (the accuracy budget)
 //!     min_steps_per_contact: 5.0,    // dt may not exceed t_c / this (stability, refused above)
-//!     sleeping: (enabled: true, speed: 1e-3, time: 2e-3, wake_speed: 1e-2),
+//!     sleeping: (enabled: true, speed: 1e-3, time: ContactTimes(50.0), wake_speed: 1e-2),
 //!     broad_phase: Grid,             // or Bvh
 //!     skin: Fraction(0.1),           // or Metres(2.5e-5)
 //!     gravity: (0.0, -9.8),
@@ -240,8 +240,9 @@ impl Default for ElasticPlasticConfig {
 /// Sleeping of quiescent grains (DESIGN section 3: model no more than a scene needs).
 ///
 /// A grain *comes to rest* when, while touching something, its speed max(|v|, R|ω|) stays below
-/// `speed` for `time`. That is reported once as a rest event whether sleeping is on or not (the
-/// driver neutralizes the charge of a grain at rest). With sleeping on, the grain also falls
+/// `speed` for `time`. That is reported once as a rest event whether sleeping is on or not, and
+/// [`World::quiet_time`](crate::World::quiet_time) tells how long it has been still since (the
+/// driver neutralizes the charge of a grain that has been still for its own, physical rest time). With sleeping on, the grain also falls
 /// asleep: it is no longer integrated and acts as a fixed obstacle. It wakes when an awake grain
 /// touches it with a relative normal approach speed above `wake_speed`: an impact wakes the grains
 /// it hits, and the wake spreads as far as the woken grains move faster than `wake_speed`, while
@@ -257,12 +258,13 @@ pub struct SleepingConfig {
     /// Speed threshold (m/s), > 0 (default: `1e-3`, 1/50 of √(g D̄) for 250 µm grains): below it,
     /// in contact, a grain counts as quiescent.
     pub speed: f64,
-    /// Quiescence time (s), > 0 (default: `2e-3`, some 270 contact times of the default law; a
-    /// grain at the threshold speed moves under 1% of a diameter in it). `speed / time` is the
-    /// smallest acceleration a grain starting from rest may have and still reach `speed` before
-    /// it could fall asleep: 0.5 m/s² (0.05 g) by default, so a grain that begins to roll or slide
-    /// is not frozen in place.
-    pub time: f64,
+    /// Quiescence time, > 0 (default: `ContactTimes(QUIET_CONTACT_TIMES)`): how long a grain
+    /// must stay below `speed` in contact before it comes to rest. What it must resolve is the
+    /// decay of the grain's contact vibrations, whose period is about 2 t_c, so the default is
+    /// counted in contact times and follows the stiffness (a fixed 2 ms, the former default, was
+    /// 588 t_c at 2 kN/m but 186 t_c at 200 N/m). `speed / time` is the smallest acceleration a
+    /// grain starting from rest may have and still reach `speed` before it could fall asleep.
+    pub time: QuietTime,
     /// Relative normal approach speed above which a touch wakes a sleeping grain (m/s), > 0
     /// (default: `1e-2`, ten times the sleep speed, 1/5 of √(g D̄) for 250 µm grains). Sleeping
     /// grains are rigid, so the wake must reach every grain the splash really moves. The splash
@@ -279,8 +281,43 @@ impl Default for SleepingConfig {
         Self {
             enabled: true,
             speed: 1e-3,
-            time: 2e-3,
+            time: QuietTime::ContactTimes(QUIET_CONTACT_TIMES),
             wake_speed: 1e-2,
+        }
+    }
+}
+
+/// The default quiescence time in contact times t_c of the lightest pair (DESIGN section 3). The
+/// paired splash study of `docs/validation.md` section 1.2 (128 shots at 1 and 2 m/s, 15°) finds
+/// rebound, restitution, rebound angle and ejecta unchanged within their errors from 588 t_c (the
+/// former 2 ms) down to 6 t_c; TODO.
+pub const QUIET_CONTACT_TIMES: f64 = 50.0;
+
+/// How long a grain must stay quiescent before it comes to rest (`sleeping.time`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum QuietTime {
+    /// A number of contact times t_c of the lightest pair ([`DemParams::contact_time`](crate::DemParams::contact_time)).
+    ContactTimes(f64),
+    /// A time in seconds.
+    Seconds(f64),
+}
+
+/// The scene-file (RON) form, e.g. `ContactTimes(5e1)` or `Seconds(2e-3)`.
+impl std::fmt::Display for QuietTime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::ContactTimes(n) => write!(f, "ContactTimes({n:e})"),
+            Self::Seconds(t) => write!(f, "Seconds({t:e})"),
+        }
+    }
+}
+
+impl QuietTime {
+    /// The time in seconds, for the contact time `t_c` (s) of the lightest pair.
+    pub fn seconds(self, t_c: f64) -> f64 {
+        match self {
+            Self::ContactTimes(n) => n * t_c,
+            Self::Seconds(s) => s,
         }
     }
 }
@@ -318,6 +355,17 @@ mod tests {
 
     fn options() -> ron::Options {
         ron::Options::default().with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES)
+    }
+
+    #[test]
+    fn a_quiet_time_reads_back_from_its_display_form() {
+        // The trade-off stages pass the scene's quiescence time on as a `--set` in this form.
+        for q in [QuietTime::ContactTimes(50.0), QuietTime::Seconds(2e-3)] {
+            let back: QuietTime = options().from_str(&q.to_string()).unwrap();
+            assert_eq!(back, q);
+        }
+        assert_eq!(QuietTime::ContactTimes(50.0).seconds(2.0e-6), 50.0 * 2.0e-6);
+        assert_eq!(QuietTime::Seconds(2e-3).seconds(2e-6), 2e-3);
     }
 
     #[test]

@@ -80,7 +80,7 @@
 //! A saltation run has a 20 000-grain bed and a few dozen grains in the air; the step must not
 //! cost the bed. Two mechanisms, both exposed to the driver:
 //! - **sleeping** ([`SleepingConfig`]): a grain quiescent (max(|v|, R|ω|) < `speed`) while in
-//!   contact for `time` comes to rest (a [`Rest`] event, sleeping on or off) and, with sleeping
+//!   contact for `time` (contact times t_c by default) comes to rest (a [`Rest`] event, sleeping on or off) and, with sleeping
 //!   on, falls asleep: it leaves the working set and becomes a fixed obstacle, kept only where an
 //!   awake grain touches it. An awake grain approaching it faster than `wake_speed` wakes it, so
 //!   an impact wakes what it hits and the wake spreads as far as woken grains move fast enough
@@ -140,8 +140,8 @@ mod world;
 
 pub use broad_phase::{BroadPhase, BvhBroadPhase, CellGrid, PairQuery, Role};
 pub use config::{
-    BroadPhaseKind, DemConfig, ElasticPlasticConfig, HertzConfig, NormalLawConfig, RollingConfig,
-    Skin, SleepingConfig,
+    BroadPhaseKind, DemConfig, ElasticPlasticConfig, HertzConfig, NormalLawConfig,
+    QUIET_CONTACT_TIMES, QuietTime, RollingConfig, Skin, SleepingConfig,
 };
 pub use contact::{NormalLaw, RollingLaw, TangentialLaw};
 pub use error::{DemError, Partner, StepContext};

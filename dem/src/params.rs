@@ -1,7 +1,7 @@
 //! Validated parameters ([`DemParams`]) built from the scene section ([`DemConfig`]) and what other
 //! sections provide ([`DemScene`]: the domain length and the grains' density and sizes).
 
-use crate::config::{DemConfig, NormalLawConfig, RollingConfig, Skin};
+use crate::config::{DemConfig, NormalLawConfig, QuietTime, RollingConfig, Skin};
 use crate::contact::{
     ElasticPlasticRolling, HertzSpringDashpot, LinearSpringDashpot, NormalLaw,
     damping_ratio_from_restitution,
@@ -179,7 +179,14 @@ impl DemParams {
         }
         let s = &config.sleeping;
         positive("sleeping.speed", s.speed, "must be > 0 m/s")?;
-        positive("sleeping.time", s.time, "must be > 0 s")?;
+        match s.time {
+            QuietTime::ContactTimes(n) => positive(
+                "sleeping.time.ContactTimes",
+                n,
+                "must be > 0 (contact times of the lightest pair)",
+            )?,
+            QuietTime::Seconds(t) => positive("sleeping.time.Seconds", t, "must be > 0 s")?,
+        }
         positive("sleeping.wake_speed", s.wake_speed, "must be > 0 m/s")?;
         non_negative(
             "flight_margin",
@@ -369,6 +376,11 @@ impl DemParams {
         }
     }
 
+    /// The quiescence time after which a grain in contact comes to rest (s): `sleeping.time`.
+    pub fn quiet_time(&self) -> f64 {
+        self.config.sleeping.time.seconds(self.contact_time)
+    }
+
     /// Stability bound t_c / `min_steps_per_contact` (t_c/5 by default) (s): a larger step is
     /// refused.
     pub fn dt_bound(&self) -> f64 {
@@ -409,6 +421,12 @@ impl DemParams {
     /// Contact step Δt2 (s).
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+
+    /// Contact sub-steps in a flight step `dt1` (s): ⌈dt1 / Δt2⌉, forgiving a rounding of 1e-12
+    /// (`World::advance` takes this many equal steps of dt1 / n ≤ Δt2).
+    pub fn substeps(&self, dt1: f64) -> u64 {
+        ((dt1 / self.dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64
     }
 
     /// Tangential stiffness k_t (N/m).

@@ -605,8 +605,7 @@ impl World {
             });
         }
         self.refresh_awake();
-        let dt2 = self.store.params.dt();
-        let steps = ((dt1 / dt2) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let steps = self.store.params.substeps(dt1);
         let dt = dt1 / steps as f64;
         match mode {
             AdvanceMode::BruteForce => self.classifier.select_all(&self.store),

@@ -29,7 +29,7 @@ fn ledger(mode: AdvanceMode, sleeping: bool) {
         // within the test.
         sleeping: dem::SleepingConfig {
             enabled: sleeping,
-            time: 2e-4,
+            time: dem::QuietTime::Seconds(2e-4),
             speed: 2e-2,
             ..Default::default()
         },

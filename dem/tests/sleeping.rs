@@ -1,5 +1,5 @@
 //! Law: sleeping (DESIGN section 3, "model no more than a scene needs"): a grain quiescent in
-//! contact for `sleeping.time` falls asleep and costs nothing; an impact wakes the grains it
+//! contact for `sleeping.time` (contact times t_c, following the stiffness) falls asleep and costs nothing; an impact wakes the grains it
 //! loads; grains below the never-wake depth stay asleep; and sleeping does not change the
 //! outcome of an impact measurably.
 //! Source: DESIGN section 3; the design of sleeping in rigid-body engines (Erleben 2005, §6).
@@ -46,9 +46,9 @@ fn a_quiet_bed_falls_asleep_and_then_costs_nothing() {
     let mut w = bed(true);
     let n = w.len();
     let mut rests = 0;
-    // The quiescence time is 2 ms; grains that freeze jolt their lightly loaded neighbours (the
-    // top row holds its contacts with an overlap of only m g/k_n = 1e-10 m), which restarts
-    // their clocks once: 6 ms is enough for all.
+    // The quiescence time is a fraction of a millisecond; grains that freeze jolt their lightly
+    // loaded neighbours (the top row holds its contacts with an overlap of only
+    // m g/k_n = 1e-10 m), which restarts their clocks: 6 ms is enough for all.
     for _ in 0..60 {
         w.advance(1e-4, &[], AdvanceMode::BruteForce).unwrap();
         rests += w.drain_rests().filter(|r| r.fell_asleep).count();
@@ -155,4 +155,52 @@ fn grains_put_to_sleep_by_hand_are_not_integrated() {
     w.wake(0);
     let rep = w.run(10).unwrap();
     assert_eq!(rep.contact_active, 1);
+}
+
+/// The time at which a grain placed at rest on the floor comes to rest, with `k_n` and
+/// `sleeping.time`, and the contact time of the scene's lightest pair.
+fn rest_time(k_n: f64, time: dem::QuietTime) -> (f64, f64) {
+    let cfg = DemConfig {
+        k_n,
+        sleeping: dem::SleepingConfig {
+            time,
+            ..Default::default()
+        },
+        ..DemConfig::default()
+    };
+    let params = DemParams::new(&cfg, &scene(R, R)).unwrap();
+    let t_c = params.contact_time();
+    let mut w = World::new(params);
+    // Resting on the floor at its static overlap m g / k_n: quiescent from the first step.
+    let y = R - mass(R) * 9.8 / k_n;
+    w.add_grain(Grain::at_rest(DVec2::new(0.01, y), R)).unwrap();
+    for _ in 0..400 {
+        w.run(10).unwrap();
+        if let Some(r) = w.drain_rests().next() {
+            return (r.time, t_c);
+        }
+    }
+    panic!("no rest within 4000 steps");
+}
+
+#[test]
+fn the_quiescence_time_is_counted_in_contact_times_and_follows_the_stiffness() {
+    // Tolerance: the rest is detected at the end of a step (t_c/10) and checked every 10 steps,
+    // so the rest time is N t_c within one t_c.
+    let n = 50.0;
+    for k_n in [2000.0, 500.0] {
+        let (t, t_c) = rest_time(k_n, dem::QuietTime::ContactTimes(n));
+        assert!(
+            (t / t_c - n).abs() <= 1.0 + 1e-9,
+            "k_n = {k_n}: rest after {:.2} t_c, expected {n}",
+            t / t_c
+        );
+    }
+    // A time in seconds does not follow the stiffness.
+    let (stiff, _) = rest_time(2000.0, dem::QuietTime::Seconds(2e-4));
+    let (soft, _) = rest_time(500.0, dem::QuietTime::Seconds(2e-4));
+    assert!(
+        (stiff - 2e-4).abs() < 1e-5 && (soft - 2e-4).abs() < 1e-5,
+        "{stiff} {soft}"
+    );
 }

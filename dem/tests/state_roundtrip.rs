@@ -16,7 +16,7 @@ mod common;
 use common::*;
 use dem::{
     AdvanceMode, ContactEnd, DemConfig, DemParams, DemScene, ElasticPlasticConfig, Grain, Impact,
-    Rest, RollingConfig, SleepingConfig, World, WorldState,
+    QuietTime, Rest, RollingConfig, SleepingConfig, World, WorldState,
 };
 use glam::DVec2;
 use rand::{RngExt, SeedableRng};
@@ -76,7 +76,7 @@ fn settling_params() -> DemParams {
         sleeping: SleepingConfig {
             enabled: true,
             speed: 2e-2,
-            time: 2e-4,
+            time: QuietTime::Seconds(2e-4),
             wake_speed: 5e-2,
         },
         // The scenarios are timed in steps (the bed still lively at the snapshot, asleep in part
@@ -182,7 +182,7 @@ fn splash_params() -> DemParams {
         sleeping: SleepingConfig {
             enabled: true,
             speed: 1e-2,
-            time: 1e-3,
+            time: QuietTime::Seconds(1e-3),
             wake_speed: 5e-2,
         },
         ..DemConfig::default()

@@ -22,11 +22,11 @@ pub struct BedReport {
     pub packing_fraction: f64,
     /// Contacts (tolerance [`CONTACT_TOLERANCE`]).
     pub coordination: Coordination,
-    /// Measured surface height y_s [m] (DESIGN section 1).
+    /// Measured surface height y_s (m) (DESIGN section 1).
     pub surface: f64,
-    /// Mean diameter D̄ of the grains [m].
+    /// Mean diameter D̄ of the grains (m).
     pub mean_diameter: f64,
-    /// Wall time of the generation [s].
+    /// Wall time of the generation (s).
     pub wall_s: f64,
     /// What an imported bed brings besides positions and radii: the grains' velocities, spins
     /// and densities. `None` for a generated bed (at rest, density `grains.density`).
@@ -53,11 +53,11 @@ pub struct ImportedBed {
     pub path: PathBuf,
     /// Its contents.
     pub data: Arc<LammpsData>,
-    /// Smallest radius [m].
+    /// Smallest radius (m).
     pub r_min: f64,
-    /// Largest radius [m].
+    /// Largest radius (m).
     pub r_max: f64,
-    /// Mean diameter [m].
+    /// Mean diameter (m).
     pub mean_diameter: f64,
 }
 

@@ -40,9 +40,9 @@ use crate::bed_model::{DemBed, Start};
 use crate::scene::SceneParams;
 use crate::{Error, Result};
 
-/// How long the bed settles under gravity before the first shot [s] (see the module docs).
+/// How long the bed settles under gravity before the first shot (s) (see the module docs).
 pub const SETTLE_TIME: f64 = 1e-3;
-/// How long a shot is followed after its first contact [s] (see the module docs).
+/// How long a shot is followed after its first contact (s) (see the module docs).
 pub const WINDOW: f64 = 15e-3;
 /// Fastest accepted impact speed [m/s]: beyond it soft DEM springs (and the DEM's overlap check)
 /// fail long before, and saltation impacts stay under ~10 m/s.
@@ -55,9 +55,9 @@ pub struct Shot {
     pub shot: u64,
     /// Nominal impact speed [m/s].
     pub speed: f64,
-    /// Nominal impact angle [degrees].
+    /// Nominal impact angle (degrees).
     pub angle: f64,
-    /// Aimed x [m].
+    /// Aimed x (m).
     pub x: f64,
     /// Whether the grain rebounded (see the module docs).
     pub rebound: bool,
@@ -65,7 +65,7 @@ pub struct Shot {
     pub restitution: f64,
     /// v_out,y/|v_in,y| (NaN without rebound).
     pub vertical_restitution: f64,
-    /// Angle of v_out above the horizontal [degrees] (NaN without rebound).
+    /// Angle of v_out above the horizontal (degrees) (NaN without rebound).
     pub rebound_angle: f64,
     /// Bed grains lifted more than one mean diameter above the surface.
     pub ejecta: u32,
@@ -77,11 +77,11 @@ pub struct Shot {
 pub struct SettledBed {
     /// The world state after settling (and, with sleeping on, put to sleep).
     pub state: WorldState,
-    /// Surface height y_s of the settled bed [m].
+    /// Surface height y_s of the settled bed (m).
     pub surface: f64,
-    /// Mean diameter D̄ of the bed [m].
+    /// Mean diameter D̄ of the bed (m).
     pub mean_diameter: f64,
-    /// Height of the highest grain top [m].
+    /// Height of the highest grain top (m).
     pub top: f64,
     /// Grains in the bed.
     pub grains: usize,

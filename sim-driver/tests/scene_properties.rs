@@ -238,7 +238,8 @@ const FIELDS: &[Field] = &[
     real("dem.steps_per_contact", "dem.steps_per_contact={}"),
     real("dem.min_steps_per_contact", "dem.min_steps_per_contact={}"),
     real("dem.sleeping.speed", "dem.sleeping.speed={}"),
-    real("dem.sleeping.time", "dem.sleeping.time={}"),
+    real("dem.sleeping.time", "dem.sleeping.time=ContactTimes({})"),
+    real("dem.sleeping.time", "dem.sleeping.time=Seconds({})"),
     real("dem.sleeping.wake_speed", "dem.sleeping.wake_speed={}"),
     real("dem.skin", "dem.skin=Fraction({})"),
     real("dem.skin", "dem.skin=Metres({})"),
@@ -251,6 +252,7 @@ const FIELDS: &[Field] = &[
         ROLLING,
     ),
     // bed
+    real("bed.rest_time", "bed.rest_time={}"),
     real("bed.splash.speeds", "bed.splash.speeds=[{}]"),
     real("bed.splash.speeds", "bed.splash.speeds=[0.5, {}]"),
     real("bed.splash.angles", "bed.splash.angles=[{}]"),

@@ -52,13 +52,13 @@ pub struct KokRennoParams {
     pub energy_fraction_mean: f64,
     /// Standard deviation of `α_R²`.
     pub energy_fraction_sd: f64,
-    /// Mean rebound angle from the horizontal [degrees] (exponential distribution).
+    /// Mean rebound angle from the horizontal (degrees) (exponential distribution).
     pub rebound_angle_mean_deg: f64,
     /// `a`: ejecta per unit `v/√(g D̄)` (for an impactor of the bed's size).
     pub ejecta_per_speed: f64,
     /// The ejecta's share of the impact momentum per unit `(1 − α_R)` (COMSALT: 0.4).
     pub ejecta_momentum_share: f64,
-    /// Mean ejecta angle from the horizontal [degrees] (exponential distribution).
+    /// Mean ejecta angle from the horizontal (degrees) (exponential distribution).
     pub ejecta_angle_mean_deg: f64,
     /// Whether an impactor that stays in the bed ejects grains when `N < 1` (COMSALT: no; a
     /// fitted function: yes, since the fit is to the mean over all shots).
@@ -190,9 +190,9 @@ pub struct KokRenno {
     name: &'static str,
     /// `√(g D̄)` [m/s].
     sqrt_gd: f64,
-    /// Mean diameter D̄ [m].
+    /// Mean diameter D̄ (m).
     mean_diameter: f64,
-    /// Bed radii (a sample, by number) [m].
+    /// Bed radii (a sample, by number) (m).
     bed_radii: Vec<f64>,
     /// Cumulative weights `f_s/D_s ∝ r²` of the bed radii, for the ejecta's sizes.
     ejecta_weights: Vec<f64>,
@@ -207,7 +207,7 @@ fn exponential_angle(mean: f64, rng: &mut ChaCha8Rng) -> f64 {
 }
 
 impl KokRenno {
-    /// On a bed of the grains `bed_radii` [m] (a number sample, e.g. the generated bed's), under
+    /// On a bed of the grains `bed_radii` (m) (a number sample, e.g. the generated bed's), under
     /// `gravity` [m/s²]; `name` for logs ("kok-renno-2009", "fitted").
     pub fn new(
         params: KokRennoParams,

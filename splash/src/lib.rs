@@ -57,20 +57,20 @@ use serde::{Deserialize, Serialize};
 pub struct Impact {
     /// Impact speed |v| [m/s], > 0.
     pub speed: f64,
-    /// Angle of the velocity below the horizontal [degrees], in (0, 90].
+    /// Angle of the velocity below the horizontal (degrees), in (0, 90].
     pub angle_deg: f64,
-    /// Radius of the impactor [m].
+    /// Radius of the impactor (m).
     pub radius: f64,
 }
 
 /// A bed grain the impact ejected.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Ejectum {
-    /// Radius [m].
+    /// Radius (m).
     pub radius: f64,
     /// Velocity as it leaves the surface (its bottom at the surface height) [m/s], impact frame.
     pub velocity: DVec2,
-    /// Where it leaves the surface, horizontally from the impact point [m], impact frame.
+    /// Where it leaves the surface, horizontally from the impact point (m), impact frame.
     pub dx: f64,
 }
 
@@ -79,7 +79,7 @@ pub struct Ejectum {
 pub struct Contact {
     /// Normal approach speed at first touch [m/s].
     pub normal_speed: f64,
-    /// Radius of the bed grain touched [m].
+    /// Radius of the bed grain touched (m).
     pub partner_radius: f64,
 }
 

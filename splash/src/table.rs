@@ -56,9 +56,9 @@ pub enum TableError {
 pub struct TableShot {
     /// Nominal impact speed (a grid speed) [m/s].
     pub speed: f64,
-    /// Nominal impact angle below the horizontal (a grid angle) [degrees].
+    /// Nominal impact angle below the horizontal (a grid angle) (degrees).
     pub angle_deg: f64,
-    /// Impactor radius [m].
+    /// Impactor radius (m).
     pub radius: f64,
     /// Velocity at the surface when it rebounded (impact frame) [m/s]; `None`: it stayed.
     pub rebound: Option<DVec2>,
@@ -76,11 +76,11 @@ pub struct SplashTable {
     /// What determines the statistics: scene path → value (the sand, the contact law and its
     /// parameters, the bed's packing, gravity, the shot protocol).
     pub key: BTreeMap<String, String>,
-    /// Mean diameter of the bed the shots were fired into [m].
+    /// Mean diameter of the bed the shots were fired into (m).
     pub mean_diameter: f64,
     /// Grid impact speeds, ascending [m/s].
     pub speeds: Vec<f64>,
-    /// Grid impact angles, ascending [degrees].
+    /// Grid impact angles, ascending (degrees).
     pub angles_deg: Vec<f64>,
     /// Shots per condition.
     pub repeat: u32,
@@ -88,7 +88,7 @@ pub struct SplashTable {
     pub shots: Vec<TableShot>,
     /// CRC-32 of the shots' JSON.
     pub checksum: u32,
-    /// Wall time the measurement took [s] (information).
+    /// Wall time the measurement took (s) (information).
     pub wall_s: f64,
 }
 

@@ -10,6 +10,7 @@
 //! `validation`: restitution, rebound angle and ejecta against impact angle and speed, against
 //! Beladjine et al. (2007); writes `docs/img/splash_*.svg` and prints the tables.
 
+use dem::QuietTime;
 use sim_driver::scene::SceneSource;
 use studies::plot::{self, Chart, Series};
 use studies::splash::{self, Condition, SplashOptions};
@@ -43,22 +44,36 @@ fn text(args: &[String], name: &str, default: &str) -> String {
         .unwrap_or_else(|| default.to_string())
 }
 
-/// The default grid: (sleep speed [m/s], quiet time [s], wake speed [m/s], never-wake depth [m];
+/// The default grid: (sleep speed [m/s], quiet time, wake speed [m/s], never-wake depth (m);
 /// 1 = none).
-const DEFAULT_GRID: [[f64; 4]; 12] = [
-    [1e-3, 2e-3, 5e-3, 1e-3],
-    [1e-3, 2e-3, 5e-3, 1.0],
-    [1e-3, 2e-3, 2e-2, 1.0],
-    [1e-3, 2e-3, 5e-2, 1e-3],
-    [1e-3, 2e-3, 5e-2, 1.0],
-    [1e-3, 2e-3, 1e-1, 1.0],
-    [2e-3, 2e-3, 5e-2, 1.0],
-    [3e-3, 1e-3, 5e-2, 1.0],
-    [1e-2, 1e-3, 5e-2, 1e-3],
-    [1e-2, 1e-3, 5e-2, 1.0],
-    [3e-2, 5e-4, 6e-2, 1.0],
-    [3e-2, 5e-4, 1e-1, 1e-3],
+const DEFAULT_GRID: [(f64, QuietTime, f64, f64); 12] = [
+    (1e-3, QuietTime::Seconds(2e-3), 5e-3, 1e-3),
+    (1e-3, QuietTime::Seconds(2e-3), 5e-3, 1.0),
+    (1e-3, QuietTime::Seconds(2e-3), 2e-2, 1.0),
+    (1e-3, QuietTime::Seconds(2e-3), 5e-2, 1e-3),
+    (1e-3, QuietTime::Seconds(2e-3), 5e-2, 1.0),
+    (1e-3, QuietTime::Seconds(2e-3), 1e-1, 1.0),
+    (2e-3, QuietTime::Seconds(2e-3), 5e-2, 1.0),
+    (3e-3, QuietTime::Seconds(1e-3), 5e-2, 1.0),
+    (1e-2, QuietTime::Seconds(1e-3), 5e-2, 1e-3),
+    (1e-2, QuietTime::Seconds(1e-3), 5e-2, 1.0),
+    (3e-2, QuietTime::Seconds(5e-4), 6e-2, 1.0),
+    (3e-2, QuietTime::Seconds(5e-4), 1e-1, 1e-3),
 ];
+
+/// One `--grid` entry `speed:time:wake:depth`, the time in seconds (`2e-3`) or in contact times
+/// of the lightest pair (`20tc`).
+fn grid_entry(g: &str) -> Result<(f64, QuietTime, f64, f64)> {
+    let v: Vec<&str> = g.split(':').collect();
+    let [speed, time, wake, depth] = v[..] else {
+        return Err(format!("--grid entry {g:?}: expected speed:time:wake:depth").into());
+    };
+    let time = match time.strip_suffix("tc") {
+        Some(n) => QuietTime::ContactTimes(n.parse()?),
+        None => QuietTime::Seconds(time.parse()?),
+    };
+    Ok((speed.parse()?, time, wake.parse()?, depth.parse()?))
+}
 
 fn run(set: &[String], options: &SplashOptions) -> studies::Result<splash::SplashResults> {
     let args = SceneSource {
@@ -123,7 +138,8 @@ fn main() -> Result<()> {
     match mode.as_str() {
         "sleeping" => {
             let shots = arg(&args, "--shots", 64);
-            // --condition V:DEG (default 2 m/s at 15°), --grid "speed:time:wake:depth;..."
+            // --condition V:DEG (default 2 m/s at 15°), --grid "speed:time:wake:depth;..." (time
+            // in seconds, or `20tc` for contact times)
             let condition = text(&args, "--condition", "2:15");
             let (v, a) = condition.split_once(':').expect("--condition V:DEG");
             let options = SplashOptions {
@@ -131,17 +147,14 @@ fn main() -> Result<()> {
                 angles: vec![a.parse()?],
                 repeat: shots,
             };
-            let grid: Vec<[f64; 4]> = match args.iter().position(|x| x == "--grid") {
-                Some(i) => args[i + 1]
-                    .split(';')
-                    .map(|g| {
-                        let v: Vec<f64> =
-                            g.split(':').map(|x| x.parse().expect("number")).collect();
-                        [v[0], v[1], v[2], v[3]]
-                    })
-                    .collect(),
-                None => DEFAULT_GRID.to_vec(),
-            };
+            let grid: Vec<(f64, QuietTime, f64, f64)> =
+                match args.iter().position(|x| x == "--grid") {
+                    Some(i) => args[i + 1]
+                        .split(';')
+                        .map(grid_entry)
+                        .collect::<Result<_>>()?,
+                    None => DEFAULT_GRID.to_vec(),
+                };
             let base = vec!["domain.length=0.02".to_string()];
             let mut off = base.clone();
             off.push("dem.sleeping.enabled=false".into());
@@ -153,7 +166,7 @@ fn main() -> Result<()> {
                 line("sleeping off (reference)", &rc, rc.particle_steps, None)
             );
             let mut points = Vec::new();
-            for [speed, time, wake, depth] in grid {
+            for (speed, time, wake, depth) in grid {
                 let mut set = base.clone();
                 set.extend([
                     format!("dem.sleeping.speed={speed}"),
@@ -163,8 +176,7 @@ fn main() -> Result<()> {
                 ]);
                 let r = run(&set, &options)?;
                 let c = r.conditions[0];
-                let label =
-                    format!("speed {speed:.0e} time {time:.0e} wake {wake:.0e} depth {depth}");
+                let label = format!("speed {speed:.0e} time {time} wake {wake:.0e} depth {depth}");
                 let (rel, rel_se) = paired_ejecta(&r.shots, &reference.shots);
                 println!(
                     "{} | saving {:.2}x | paired ejecta change {:+.1}% ± {:.1}%",
@@ -183,7 +195,7 @@ fn main() -> Result<()> {
                 .filter(|v| v.is_finite())
                 .map(f64::abs)
                 .fold(0.0, f64::max);
-                points.push((depth, rc.particle_steps / c.particle_steps, worst, label));
+                points.push((rc.particle_steps / c.particle_steps, worst, label));
             }
             let mut chart = Chart::new(
                 format!("sleeping thresholds: saving against splash distortion ({v} m/s, {a}°)"),
@@ -191,21 +203,9 @@ fn main() -> Result<()> {
                 "largest |z| of the four splash statistics",
             );
             chart.x_log = true;
-            let mut depths: Vec<f64> = points.iter().map(|p| p.0).collect();
-            depths.sort_by(f64::total_cmp);
-            depths.dedup();
-            for depth in depths {
-                let name = if depth >= 1.0 {
-                    "every grain may wake".to_string()
-                } else {
-                    format!("never-wake depth {} mm", depth * 1e3)
-                };
-                let pts = points
-                    .iter()
-                    .filter(|p| p.0 == depth)
-                    .map(|p| (p.1, p.2))
-                    .collect();
-                chart = chart.with(Series::points(name, pts));
+            // One series per setting, so the legend names every point.
+            for (saving, worst, label) in points {
+                chart = chart.with(Series::points(label, vec![(saving, worst)]));
             }
             chart.hlines.push((3.0, "|z| = 3".into()));
             let name = text(&args, "--svg", "sleeping_splash.svg");

@@ -15,7 +15,7 @@
 //!
 //! Without a DEM there is no measured overlap: every impact carries the Hertz maximum overlap of
 //! the scene's material (`charging::experiment`), so `contact_area: Overlap` gives the Hertz
-//! numbers here. The computation ([`compute`]) is separate from the files ([`write`]) so that it
+//! numbers here. The computation ([`compute`]) is separate from the files ([`write()`]) so that it
 //! can be called and tested without the binary; the command's arguments are the binary's.
 
 use crate::{Error, Result};

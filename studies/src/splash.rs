@@ -70,7 +70,7 @@ pub fn beladjine_speed_ratio() -> f64 {
 pub struct SplashOptions {
     /// Impact speeds [m/s].
     pub speeds: Vec<f64>,
-    /// Impact angles below the horizontal [degrees].
+    /// Impact angles below the horizontal (degrees).
     pub angles: Vec<f64>,
     /// Shots per condition.
     pub repeat: u64,
@@ -114,7 +114,7 @@ impl SampleMean {
 pub struct Condition {
     /// Impact speed [m/s].
     pub speed: f64,
-    /// Impact angle [degrees].
+    /// Impact angle (degrees).
     pub angle: f64,
     /// Fraction of shots that rebound.
     pub rebound: SampleMean,
@@ -122,7 +122,7 @@ pub struct Condition {
     pub restitution: SampleMean,
     /// Vertical restitution, over the rebounds.
     pub vertical_restitution: SampleMean,
-    /// Rebound angle [degrees], over the rebounds.
+    /// Rebound angle (degrees), over the rebounds.
     pub rebound_angle: SampleMean,
     /// Ejected grains per shot.
     pub ejecta: SampleMean,
@@ -155,7 +155,7 @@ pub struct SplashResults {
     pub shots: Vec<Shot>,
     /// Per condition.
     pub conditions: Vec<Condition>,
-    /// Wall time [s].
+    /// Wall time (s).
     pub wall_s: f64,
 }
 

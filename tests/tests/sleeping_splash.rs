@@ -94,7 +94,7 @@ fn sleeping_on_and_off_give_the_same_splash_statistics() {
         "domain.active_depth=1e-3",
         "dem.sleeping.wake_speed=5e-3",
         "dem.sleeping.speed=1e-3",
-        "dem.sleeping.time=2e-3",
+        "dem.sleeping.time=Seconds(2e-3)",
     ]);
     let z = z_scores(&frozen, &off)[3].1;
     assert!(

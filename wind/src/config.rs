@@ -102,7 +102,7 @@ pub struct WindConfig {
     pub tolerance: f64,
     /// Iteration limit of an implicit step (default 20); past it the step fails with `NotConverged`.
     pub max_iterations: usize,
-    /// Relaxation time of the `QuasiSteady` scheme [s] (default 0.05, the time momentum takes to
+    /// Relaxation time of the `QuasiSteady` scheme (s) (default 0.05, the time momentum takes to
     /// diffuse across a 1 cm saltation layer, `h/(κ u*)`): each step moves the wind a fraction
     /// `1 − e^{−Δt/τ}` of the way to the steady profile under the current drag. `0` jumps there at
     /// once, which lets a single grain of a small domain swing the wind it feels (the coupling then
@@ -342,7 +342,7 @@ impl WindParams {
         self.max_iterations
     }
 
-    /// Relaxation time of the quasi-steady scheme [s].
+    /// Relaxation time of the quasi-steady scheme (s).
     pub fn relaxation(&self) -> f64 {
         self.relaxation
     }

@@ -26,7 +26,7 @@ pub struct RunArgs {
     /// overrides are the checkpoint's; giving others with it is refused).
     #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
-    /// Stop at this simulated time [s] (before `run.t_max`), leaving a checkpoint to resume from:
+    /// Stop at this simulated time (s) (before `run.t_max`), leaving a checkpoint to resume from:
     /// a long run split into pieces gives exactly the results of one uninterrupted run.
     #[arg(long, value_name = "T")]
     pub stop_at: Option<f64>,

@@ -31,7 +31,7 @@ pub struct SplashArgs {
         allow_hyphen_values = true
     )]
     pub speed: Vec<f64>,
-    /// Impact angle(s) below the horizontal [degrees], in (0, 90]; a list runs every angle.
+    /// Impact angle(s) below the horizontal (degrees), in (0, 90]; a list runs every angle.
     #[arg(
         long,
         value_name = "DEG",

@@ -53,7 +53,7 @@ pub struct SweepArgs {
     /// instead of running it.
     #[arg(long)]
     pub slurm: bool,
-    /// Stop every run at this simulated time [s], leaving checkpoints; continue with --resume.
+    /// Stop every run at this simulated time (s), leaving checkpoints; continue with --resume.
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub stop_at: Option<f64>,
 }

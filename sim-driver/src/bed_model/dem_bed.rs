@@ -128,6 +128,14 @@ impl BedModel for DemBed {
         self.world.is_asleep(i)
     }
 
+    fn rest_delay(&self) -> Option<f64> {
+        Some(self.world.params().quiet_time())
+    }
+
+    fn quiet_time(&self, i: usize) -> f64 {
+        self.world.quiet_time(i)
+    }
+
     fn add_grain(&mut self, position: DVec2, radius: f64, velocity: DVec2) -> Result<usize> {
         Ok(self
             .world

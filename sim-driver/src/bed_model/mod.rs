@@ -80,11 +80,11 @@ pub struct ContactBegin {
     pub partner: Touched,
     /// Normal approach speed at first touch [m/s].
     pub normal_speed: f64,
-    /// Reduced radius `R* = R_i R_j / (R_i + R_j)` [m] (`R_i` for the floor).
+    /// Reduced radius `R* = R_i R_j / (R_i + R_j)` (m) (`R_i` for the floor).
     pub r_eff: f64,
-    /// Reduced mass `m* = m_i m_j / (m_i + m_j)` [kg] (`m_i` for the floor).
+    /// Reduced mass `m* = m_i m_j / (m_i + m_j)` (kg) (`m_i` for the floor).
     pub m_eff: f64,
-    /// Time [s].
+    /// Time (s).
     pub time: f64,
 }
 
@@ -95,9 +95,9 @@ pub struct ContactEnd {
     pub grain: usize,
     /// What it touched.
     pub partner: Touched,
-    /// Largest overlap of the contact [m]; NaN from a bed model that has no overlaps.
+    /// Largest overlap of the contact (m); NaN from a bed model that has no overlaps.
     pub max_overlap: f64,
-    /// Time [s].
+    /// Time (s).
     pub time: f64,
 }
 
@@ -130,22 +130,33 @@ pub trait BedModel: Send {
     fn is_empty(&self) -> bool {
         self.len() == 0
     }
-    /// Centre positions [m].
+    /// Centre positions (m).
     fn positions(&self) -> &[DVec2];
     /// Velocities [m/s].
     fn velocities(&self) -> &[DVec2];
-    /// Radii [m].
+    /// Radii (m).
     fn radii(&self) -> &[f64];
-    /// Masses [kg] (a 2D grain stands for a sphere).
+    /// Masses (kg) (a 2D grain stands for a sphere).
     fn masses(&self) -> &[f64];
     /// Contacts each grain had at the end of the last step (0: it touches nothing).
     fn contact_counts(&self) -> &[u32];
     /// Whether grain `i` is at rest and not integrated (it moves only when something wakes it).
     fn is_asleep(&self, i: usize) -> bool;
+    /// How long a grain has been still when the bed reports it at rest ([`BedEvents::rests`]):
+    /// the DEM's quiescence time `dem.sleeping.time` (s); `None` for a bed whose rests are
+    /// final when reported (a splash bed puts a grain that does not rebound to rest at once).
+    fn rest_delay(&self) -> Option<f64> {
+        None
+    }
+    /// How long grain `i` has been still in contact (s), as of the last step (a DEM grain's
+    /// quiescence clock; it stops while the grain sleeps and restarts when a touch moves it).
+    fn quiet_time(&self, _i: usize) -> f64 {
+        f64::INFINITY
+    }
     /// Adds a grain at `position` with `velocity` (the initial disturbance); its index.
     fn add_grain(&mut self, position: DVec2, radius: f64, velocity: DVec2) -> Result<usize>;
-    /// One flight step `dt1` [s]: the grains that may touch something move under contacts,
-    /// gravity and `external` (one force per grain [N], held over the step: drag, qE); the
+    /// One flight step `dt1` (s): the grains that may touch something move under contacts,
+    /// gravity and `external` (one force per grain (N), held over the step: drag, qE); the
     /// others are left for the run to fly ([`BedModel::free_grains`]).
     fn advance(&mut self, dt1: f64, external: &[DVec2], stepping: Stepping) -> Result<BedAdvance>;
     /// Whether the last step moved grain `i` under contacts (its external force was applied for

@@ -101,11 +101,11 @@ pub struct SplashBedState {
     /// Which splash function (its name and, for a table, its checksum): a checkpoint is refused
     /// by another.
     pub function: String,
-    /// Centre positions [m].
+    /// Centre positions (m).
     pub positions: Vec<DVec2>,
     /// Velocities [m/s].
     pub velocities: Vec<DVec2>,
-    /// Radii [m].
+    /// Radii (m).
     pub radii: Vec<f64>,
     /// Whether each slot is at rest in the bed.
     pub resting: Vec<bool>,
@@ -113,11 +113,11 @@ pub struct SplashBedState {
     pub impacts: u64,
     /// Impacts by coverage.
     pub coverage: CoverageCounts,
-    /// Time [s].
+    /// Time (s).
     pub time: f64,
-    /// Surface height y_s [m].
+    /// Surface height y_s (m).
     pub surface: f64,
-    /// Radii of the run's bed [m] (see [`SplashSetup::bed_radii`]).
+    /// Radii of the run's bed (m) (see [`SplashSetup::bed_radii`]).
     pub bed_radii: Vec<f64>,
 }
 
@@ -133,7 +133,7 @@ pub struct MidAir {
 /// A mid-air collision found at the start of a step.
 #[derive(Clone, Copy, Debug)]
 struct Meeting {
-    /// Time into the step [s].
+    /// Time into the step (s).
     t: f64,
     /// The grains, `a < b`.
     a: usize,
@@ -147,9 +147,9 @@ pub struct SplashSetup {
     pub function: Arc<dyn SplashFunction>,
     /// Its identity for checkpoints (name, and a table's checksum).
     pub identity: String,
-    /// Surface height y_s [m].
+    /// Surface height y_s (m).
     pub surface: f64,
-    /// Strip length L [m] (periodic).
+    /// Strip length L (m) (periodic).
     pub length: f64,
     /// Grain density [kg/m³] (a 2D grain's mass is a sphere's, as in the DEM).
     pub density: f64,

@@ -57,7 +57,7 @@ impl DragLaw {
         }
     }
 
-    /// The drag force [N] on a sphere of radius `radius` moving at `relative = u − v` through air
+    /// The drag force (N) on a sphere of radius `radius` moving at `relative = u − v` through air
     /// of density `air_density` and kinematic viscosity `viscosity`. Zero at zero relative speed
     /// (where `C_D Re` stays finite: the Stokes limit `F = 6π μ R (u − v)` is approached smoothly).
     pub fn force(self, radius: f64, relative: DVec2, air_density: f64, viscosity: f64) -> DVec2 {
@@ -75,7 +75,7 @@ impl DragLaw {
             * relative
     }
 
-    /// The drag relaxation time `τ_r = 4 D ρ_p / (3 C_D ρ_a |u − v|)` [s] of a grain of density
+    /// The drag relaxation time `τ_r = 4 D ρ_p / (3 C_D ρ_a |u − v|)` (s) of a grain of density
     /// `density` (the time over which drag changes its velocity appreciably; DESIGN section 4).
     pub fn relaxation_time(
         self,

@@ -14,7 +14,7 @@ pub use integrator::FlightIntegrator;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FlightConfig {
-    /// Flight step Δt1 [s] (default `1e-4`): the step of the wind, the field and every grain in
+    /// Flight step Δt1 (s) (default `1e-4`): the step of the wind, the field and every grain in
     /// free flight. Grains that may touch something within it are handed to the DEM's Δt2.
     pub dt: f64,
     /// Drag coefficient law (default `White`, the draft's; or `Cheng` for natural sand).

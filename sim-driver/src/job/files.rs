@@ -19,7 +19,7 @@ pub struct RunView<'a> {
     pub state: &'a LoopState,
     /// Its steady values.
     pub report: &'a RunReport,
-    /// Simulated time at the end (or the pause) [s].
+    /// Simulated time at the end (or the pause) (s).
     pub t_end: f64,
 }
 
@@ -48,7 +48,7 @@ impl RunView<'_> {
             .collect()
     }
 
-    /// The heights of the profile bins [m] (none before the first output).
+    /// The heights of the profile bins (m) (none before the first output).
     pub fn heights(&self) -> Vec<f64> {
         self.state
             .outputs
@@ -126,13 +126,13 @@ pub fn mean_profile(outputs: &[&Output], f: impl Fn(&Output) -> &Vec<f64>) -> Ve
         .collect()
 }
 
-/// The column of `series.csv` for q/m at output height `h` [m], e.g. `q_over_m_0.05m_C_kg`.
+/// The column of `series.csv` for q/m at output height `h` (m), e.g. `q_over_m_0.05m_C_kg`.
 pub fn q_over_m_column(h: f64) -> String {
     format!("q_over_m_{}m_C_kg", num(h))
 }
 
 /// The columns of `series.csv` and `profiles.csv` for q/m in the size classes of the diameter
-/// `edges` [m]:
+/// `edges` (m):
 /// `q_over_m_d_lt_<e1>m_C_kg`, `q_over_m_d_<e1>_<e2>m_C_kg`, ..., `q_over_m_d_ge_<ek>m_C_kg`
 /// (one column, `q_over_m_d_all_C_kg`, without edges).
 pub fn size_class_columns(edges: &[f64]) -> Vec<String> {

@@ -39,7 +39,7 @@ pub use report::{RunReport, SOFT_SPRING_BOUND, soft_spring_warning, summarize};
 /// One row of `series.csv`.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct SeriesRow {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// Mean number of airborne grains over the interval.
     pub airborne: f64,
@@ -53,7 +53,7 @@ pub struct SeriesRow {
     pub u_ref: f64,
     /// Mean number of grains integrated per flight step.
     pub awake: f64,
-    /// Wall time since the start (over every session of a resumed run) [s].
+    /// Wall time since the start (over every session of a resumed run) (s).
     pub wall_s: f64,
     /// Σq/Σm of the airborne grains within ±1 bin of each output height [C/kg].
     pub q_over_m_heights: Vec<f64>,
@@ -141,9 +141,9 @@ pub struct Finished {
     pub report: RunReport,
     /// Grains in the world.
     pub grains: usize,
-    /// Simulated time at the end [s].
+    /// Simulated time at the end (s).
     pub t_end: f64,
-    /// Wall time [s].
+    /// Wall time (s).
     pub wall_s: f64,
 }
 
@@ -212,9 +212,9 @@ pub struct LoopState {
     pub steady_since: Option<f64>,
     /// Which of flux and q/m settled last, once steady.
     pub steady_last: Option<LastToSettle>,
-    /// Time of the next snapshot [s].
+    /// Time of the next snapshot (s).
     pub next_snapshot: f64,
-    /// Time of the next checkpoint [s].
+    /// Time of the next checkpoint (s).
     pub next_checkpoint: f64,
     /// Since when no grain has been airborne.
     pub quiet_since: Option<f64>,
@@ -222,7 +222,7 @@ pub struct LoopState {
     pub done: bool,
     /// Warnings found by the loop.
     pub warnings: Vec<String>,
-    /// Wall time of the earlier sessions of a resumed run [s].
+    /// Wall time of the earlier sessions of a resumed run (s).
     pub wall_before: f64,
     #[serde(skip)]
     session_start: Option<Instant>,
@@ -251,7 +251,7 @@ impl LoopState {
         }
     }
 
-    /// Wall time over every session [s].
+    /// Wall time over every session (s).
     pub fn wall_s(&self) -> f64 {
         self.wall_before
             + self

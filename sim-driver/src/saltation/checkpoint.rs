@@ -18,7 +18,7 @@ pub const MAGIC: &[u8; 12] = b"AEOLIANCKPT\n";
 /// Version of the payload layout; files of another version are refused (4: the bed model's state
 /// may be a splash bed's, and the DEM's contacts carry rolling springs; 5: the profiles hold q/m
 /// per size class and bin).
-pub const FORMAT: u32 = 5;
+pub const FORMAT: u32 = 6;
 const HEADER: usize = MAGIC.len() + 4 + 8 + 4;
 
 /// Writes `value` to `path` as a checkpoint, atomically.
@@ -34,7 +34,7 @@ pub fn write<T: Serialize>(path: &Path, value: &T) -> Result<()> {
     Ok(())
 }
 
-/// Reads a checkpoint written by [`write`], with a clear error for a missing, foreign, truncated
+/// Reads a checkpoint written by [`write()`], with a clear error for a missing, foreign, truncated
 /// or corrupted file.
 pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T> {
     let bytes = std::fs::read(path).map_err(Error::io("read the checkpoint", path))?;

@@ -44,11 +44,11 @@ pub trait Observer {
 pub struct Executor {
     /// Flight steps per output interval.
     steps_per_output: u64,
-    /// The output interval [s].
+    /// The output interval (s).
     interval: f64,
-    /// End of the run [s].
+    /// End of the run (s).
     t_max: f64,
-    /// Time tolerance: a billionth of an output interval [s].
+    /// Time tolerance: a billionth of an output interval (s).
     eps: f64,
 }
 
@@ -69,7 +69,7 @@ impl Executor {
         (self.t_max / self.interval).ceil() as u64
     }
 
-    /// Time tolerance [s] for comparing output times.
+    /// Time tolerance (s) for comparing output times.
     pub fn eps(&self) -> f64 {
         self.eps
     }

@@ -14,7 +14,8 @@
 //!    where the grain is (momentum is exchanged exactly), and the column steps;
 //! 5. **charge**: every impact of a saltating grain on a bed grain charges it (the `charging`
 //!    crate; at first touch, or at the contact's end with `contact_area: Overlap`); a grain that
-//!    comes to rest is neutralized; a bed grain that lifts off starts fresh.
+//!    has lain still in the bed for `bed.rest_time` is neutralized; a bed grain that lifts off
+//!    starts fresh.
 //!
 //! The observables are over the **airborne** grains (DESIGN section 8): lifted off and touching
 //! nothing ([`Simulation::is_airborne`]).
@@ -80,22 +81,22 @@ pub struct RunCounters {
     pub surface_impulse: f64,
     /// Largest overlap / (R_i + R_j) met in any contact.
     pub worst_overlap_ratio: f64,
-    /// Charge the impacts gave the grains, summed over the 2D grains [C].
+    /// Charge the impacts gave the grains, summed over the 2D grains (C).
     pub charge_from_impacts: f64,
-    /// Charge removed from grains that came to rest (neutralized) or were reset at lift-off [C].
+    /// Charge removed from grains that came to rest (neutralized) or were reset at lift-off (C).
     pub charge_neutralized: f64,
-    /// Charge that leaked off the grains (`charging.leakage`) [C]: the grains' total charge is
+    /// Charge that leaked off the grains (`charging.leakage`) (C): the grains' total charge is
     /// `charge_from_impacts − charge_neutralized − charge_leaked` to rounding.
     pub charge_leaked: f64,
     /// Charge moved between airborne grains in their collisions (`modules.airborne_charging`),
-    /// Σ |Δq| [C]; it changes no total.
+    /// Σ |Δq| (C); it changes no total.
     pub charge_exchanged_in_air: f64,
 }
 
 /// What an output time measures (one row of `series.csv`, the rows of `profiles.csv`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Output {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// Profiles averaged over the interval.
     pub profiles: Profiles,
@@ -116,12 +117,12 @@ pub struct Output {
     /// `Σq/Σm` of the airborne grains within ±1 bin of each output height `field.heights`
     /// [C/kg] (NaN where none was), what an instrument at that height samples.
     pub q_over_m_heights: Vec<f64>,
-    /// Mean airborne mass per flight step in those bins [kg] (weights intervals in averages).
+    /// Mean airborne mass per flight step in those bins (kg) (weights intervals in averages).
     pub airborne_mass_heights: Vec<f64>,
     /// `Σq/Σm` of the airborne grains in each size class of [`SceneParams::size_class_edges`]
     /// [C/kg] (NaN where none was).
     pub q_over_m_sizes: Vec<f64>,
-    /// Mean airborne mass per flight step in each size class [kg].
+    /// Mean airborne mass per flight step in each size class (kg).
     pub airborne_mass_sizes: Vec<f64>,
     /// Mean number of grains the DEM integrated per flight step over the interval.
     pub awake: f64,
@@ -141,9 +142,9 @@ pub struct Simulation {
     force_solver: Box<dyn FieldSolver>,
     measurement_solver: Box<dyn FieldSolver>,
     profile_solver: efield::LayerAveraged,
-    /// Bed surface height y_s [m] (DESIGN section 1), where the wind column and the ground plane sit.
+    /// Bed surface height y_s (m) (DESIGN section 1), where the wind column and the ground plane sit.
     surface: f64,
-    /// Mean grain diameter D̄ of the bed [m].
+    /// Mean grain diameter D̄ of the bed (m).
     mean_diameter: f64,
     /// η / (D̄ L): turns a grain's force into a force per unit area of bed [m⁻²].
     areal_density: f64,
@@ -161,6 +162,10 @@ pub struct Simulation {
     /// Collisions of two airborne grains waiting for their contact to end (`contact_area:
     /// Overlap` with `modules.airborne_charging`), keyed by the pair.
     open_collisions: BTreeMap<(usize, usize), charging::Collision>,
+    /// Saltating grains the bed reported at rest before they had been still for `bed.rest_time`
+    /// (a DEM bed that sleeps sooner), and the time at which they will have been: still charged
+    /// until then, neutralized then if they still lie still.
+    pending_rests: BTreeMap<usize, f64>,
     /// The impacts charged in the last flight step: the grain and what the model was told.
     charged: Vec<(usize, charging::Impact)>,
     /// The drag impulses of the free grains' flight, to deposit in the air (phase `flight` →
@@ -183,15 +188,15 @@ pub struct SimulationState {
     pub saltating: Vec<bool>,
     /// The wind column.
     pub column: wind::ColumnState,
-    /// Bed surface height [m].
+    /// Bed surface height (m).
     pub surface: f64,
-    /// Mean bed grain diameter [m].
+    /// Mean bed grain diameter (m).
     pub mean_diameter: f64,
     /// The open output interval's sums.
     pub accumulator: ProfileAccumulator,
     /// The open interval's sum of integrated grains.
     pub awake_sum: f64,
-    /// Simulated time [s].
+    /// Simulated time (s).
     pub time: f64,
     /// Counters.
     pub counters: RunCounters,
@@ -201,6 +206,8 @@ pub struct SimulationState {
     pub open_contacts: Vec<((usize, usize), (usize, charging::Impact))>,
     /// Airborne collisions waiting for their contact to end.
     pub open_collisions: Vec<((usize, usize), charging::Collision)>,
+    /// Grains at rest waiting out `bed.rest_time`, with the time they will have.
+    pub pending_rests: Vec<(usize, f64)>,
 }
 
 /// A stream of the scene seed for the injected grains (the bed uses the seed itself).
@@ -208,7 +215,7 @@ const INJECTION_STREAM: u64 = 0x5a17_a710_11e0_0001;
 
 impl Simulation {
     /// Builds the simulation on the scene's bed as [`crate::bed::build`] made it: the bed model
-    /// (the DEM bed, [`DemBed`], started as [`bed_model::Start::Run`] says), the wind at its
+    /// (the DEM bed, [`DemBed`](bed_model::DemBed), started as [`bed_model::Start::Run`] says), the wind at its
     /// clean-air profile, the injected grains above the bed.
     pub fn new(params: &SceneParams, report: &crate::bed::BedReport) -> Result<Self> {
         let bed = &report.bed;
@@ -302,6 +309,7 @@ impl Simulation {
             charge_counters: ChargeCounters::default(),
             open_contacts: BTreeMap::new(),
             open_collisions: BTreeMap::new(),
+            pending_rests: BTreeMap::new(),
             charged: Vec::new(),
             flight_impulses: Vec::new(),
             stage_times: phases::StageTimes::default(),
@@ -324,6 +332,7 @@ impl Simulation {
             charge_counters: self.charge_counters,
             open_contacts: self.open_contacts.iter().map(|(k, v)| (*k, *v)).collect(),
             open_collisions: self.open_collisions.iter().map(|(k, v)| (*k, *v)).collect(),
+            pending_rests: self.pending_rests.iter().map(|(k, v)| (*k, *v)).collect(),
         }
     }
 
@@ -373,23 +382,24 @@ impl Simulation {
             charge_counters: state.charge_counters,
             open_contacts: state.open_contacts.into_iter().collect(),
             open_collisions: state.open_collisions.into_iter().collect(),
+            pending_rests: state.pending_rests.into_iter().collect(),
             charged: Vec::new(),
             flight_impulses: Vec::new(),
             stage_times: phases::StageTimes::default(),
         })
     }
 
-    /// Simulated time [s].
+    /// Simulated time (s).
     pub fn time(&self) -> f64 {
         self.time
     }
 
-    /// The bed surface height y_s [m].
+    /// The bed surface height y_s (m).
     pub fn surface(&self) -> f64 {
         self.surface
     }
 
-    /// Mean diameter of the bed grains [m].
+    /// Mean diameter of the bed grains (m).
     pub fn mean_diameter(&self) -> f64 {
         self.mean_diameter
     }
@@ -420,7 +430,7 @@ impl Simulation {
         self.bed.dem_world()
     }
 
-    /// Charge of each grain [C].
+    /// Charge of each grain (C).
     pub fn charges(&self) -> impl Iterator<Item = f64> + '_ {
         self.charges.iter().map(|c| c.charge)
     }
@@ -455,7 +465,7 @@ impl Simulation {
         (pos, lambda, radius, index)
     }
 
-    /// Drag on grain `i` at position `x` with velocity `v` [N] (zero without wind).
+    /// Drag on grain `i` at position `x` with velocity `v` (N) (zero without wind).
     fn drag_force(&self, i: usize, x: DVec2, v: DVec2) -> DVec2 {
         if !self.params.modules.wind {
             return DVec2::ZERO;
@@ -568,15 +578,41 @@ impl Simulation {
                 }
             }
         }
+        // Rests: a saltating grain that has lain still for `bed.rest_time` is a bed grain again.
+        // A bed that reports a rest sooner (a DEM bed whose sleeping time is shorter) leaves the
+        // grain waiting, charged, until it has; a touch that moves it in between restarts its
+        // quiescence clock, and the bed reports it again when it is still again.
+        let rest_time = self.params.bed_model.rest_time;
+        let dt1 = self.params.flight.dt;
+        let now = self.time + dt1;
+        let delay = self.bed.rest_delay();
         for &i in &events.rests {
-            if self.saltating[i] {
-                self.saltating[i] = false;
-                self.counters.charge_neutralized += self.charges[i].charge;
-                model.rest(&mut self.charges[i]);
-                self.counters.rests += 1;
-                // Its open contacts will not charge it: it is a bed grain now.
-                self.open_contacts.retain(|_, (g, _)| *g != i);
-                self.open_collisions.retain(|(a, b), _| *a != i && *b != i);
+            if !self.saltating[i] {
+                continue;
+            }
+            match delay {
+                // Still for `delay` at most a flight step ago.
+                Some(delay) if delay < rest_time * (1.0 - 1e-12) => {
+                    self.pending_rests.insert(i, now - delay + rest_time);
+                }
+                _ => self.neutralize(i, &model),
+            }
+        }
+        if !self.pending_rests.is_empty() {
+            let due: Vec<usize> = self
+                .pending_rests
+                .iter()
+                .filter(|&(_, &at)| at <= now + 1e-9 * dt1)
+                .map(|(&i, _)| i)
+                .collect();
+            for i in due {
+                self.pending_rests.remove(&i);
+                // Still since then: asleep, or awake with its clock running the whole time (the
+                // clock is summed in single precision: a flight step of slack).
+                let still = self.bed.is_asleep(i) || self.bed.quiet_time(i) >= rest_time - dt1;
+                if self.saltating[i] && still {
+                    self.neutralize(i, &model);
+                }
             }
         }
         // Lift-off: a bed grain whose bottom has cleared the surface with no contact saltates,
@@ -596,6 +632,18 @@ impl Simulation {
             }
         }
         Ok(())
+    }
+
+    /// Grain `i` came to rest: it is a bed grain again, neutralized (`charging`'s rest).
+    fn neutralize(&mut self, i: usize, model: &charging::SelectedModel) {
+        self.saltating[i] = false;
+        self.counters.charge_neutralized += self.charges[i].charge;
+        model.rest(&mut self.charges[i]);
+        self.counters.rests += 1;
+        // Its open contacts will not charge it: it is a bed grain now.
+        self.open_contacts.retain(|_, (g, _)| *g != i);
+        self.open_collisions.retain(|(a, b), _| *a != i && *b != i);
+        self.pending_rests.remove(&i);
     }
 
     /// Grows the per-grain state to the bed model's grains: a splash bed adds a grain for an

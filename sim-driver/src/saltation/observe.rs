@@ -15,17 +15,17 @@ use serde::{Deserialize, Serialize};
 /// One airborne grain as the observables see it.
 #[derive(Clone, Copy, Debug)]
 pub struct Sample {
-    /// Height above the bed surface [m].
+    /// Height above the bed surface (m).
     pub height: f64,
-    /// Mass [kg].
+    /// Mass (kg).
     pub mass: f64,
     /// Velocity [m/s].
     pub vx: f64,
     /// Vertical velocity [m/s].
     pub vy: f64,
-    /// Charge [C].
+    /// Charge (C).
     pub charge: f64,
-    /// Diameter [m] (for the size classes).
+    /// Diameter (m) (for the size classes).
     pub diameter: f64,
 }
 
@@ -41,22 +41,22 @@ pub struct ProfileAccumulator {
     charge: Vec<f64>,
     q_over_m: Vec<f64>,
     count: Vec<f64>,
-    /// Diameter edges of the size classes [m] (`k` edges, `k + 1` classes).
+    /// Diameter edges of the size classes (m) (`k` edges, `k + 1` classes).
     size_edges: Vec<f64>,
-    /// Charge per size class [C].
+    /// Charge per size class (C).
     size_charge: Vec<f64>,
-    /// Mass per size class [kg].
+    /// Mass per size class (kg).
     size_mass: Vec<f64>,
-    /// Charge per size class and bin [C], class-major (`class * bins + bin`).
+    /// Charge per size class and bin (C), class-major (`class * bins + bin`).
     size_bin_charge: Vec<f64>,
-    /// Mass per size class and bin [kg], class-major.
+    /// Mass per size class and bin (kg), class-major.
     size_bin_mass: Vec<f64>,
 }
 
 /// Profiles and totals of one output interval.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Profiles {
-    /// Bin centre heights above the bed surface [m].
+    /// Bin centre heights above the bed surface (m).
     pub heights: Vec<f64>,
     /// Horizontal mass flux density `M_h` [kg m⁻² s⁻¹].
     pub flux_h: Vec<f64>,
@@ -76,7 +76,7 @@ pub struct Profiles {
     pub q_over_m_total: f64,
     /// Mean number of airborne grains.
     pub airborne_total: f64,
-    /// Mean mass of the airborne (2D) grains [kg].
+    /// Mean mass of the airborne (2D) grains (kg).
     pub airborne_mass: f64,
     /// `Σq/Σm` per size class and bin [C/kg], `[class][bin]` (NaN in an empty bin): the
     /// profile of each class's charge, which a sieved or mixed sand's field follows.
@@ -84,7 +84,7 @@ pub struct Profiles {
 }
 
 impl ProfileAccumulator {
-    /// An accumulator of `bins` bins of height `bin_height` [m] from the bed surface up.
+    /// An accumulator of `bins` bins of height `bin_height` (m) from the bed surface up.
     pub fn new(bins: usize, bin_height: f64) -> Self {
         let zeros = vec![0.0; bins];
         Self {
@@ -105,7 +105,7 @@ impl ProfileAccumulator {
         }
     }
 
-    /// The same, measuring q/m also in the size classes of the diameter `edges` [m] (ascending).
+    /// The same, measuring q/m also in the size classes of the diameter `edges` (m) (ascending).
     pub fn with_size_classes(mut self, edges: &[f64]) -> Self {
         self.size_edges = edges.to_vec();
         self.size_charge = vec![0.0; edges.len() + 1];
@@ -117,7 +117,7 @@ impl ProfileAccumulator {
     }
 
     /// `Σq/Σm` of the airborne grains in each size class [C/kg] (NaN where none was), and the
-    /// class's mean airborne mass per flight step [kg] (to weight intervals by).
+    /// class's mean airborne mass per flight step (kg) (to weight intervals by).
     pub fn q_over_m_by_size(&self) -> Vec<(f64, f64)> {
         let n = self.samples.max(1) as f64;
         self.size_charge
@@ -197,7 +197,7 @@ impl ProfileAccumulator {
     /// The charge-to-mass ratio where an instrument at height `h` above the surface samples
     /// (Schmidt et al. 1998 at 5 cm): `Σq / Σm` over the bin that holds `h` and its two
     /// neighbours (±1 bin, so that a 2 mm bin's few grains are not the whole sample), and the
-    /// interval's mean airborne mass in those bins per flight step [kg] (to weight intervals by).
+    /// interval's mean airborne mass in those bins per flight step (kg) (to weight intervals by).
     /// NaN where no grain was; a height above the top bin has no sample.
     pub fn q_over_m_near(&self, heights: &[f64]) -> Vec<(f64, f64)> {
         let bins = self.count.len();

@@ -20,7 +20,7 @@ use crate::bed_model::Stepping;
 use crate::flight::FlightIntegrator;
 use crate::{Error, Result, Stage};
 
-/// Wall time spent in each phase of the flight steps so far [s].
+/// Wall time spent in each phase of the flight steps so far (s).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StageTimes {
     /// Drag and the field's force `qE` on the grains in the air.
@@ -38,7 +38,7 @@ pub struct StageTimes {
 }
 
 impl StageTimes {
-    /// The sum over the phases [s].
+    /// The sum over the phases (s).
     pub fn total(&self) -> f64 {
         self.forces + self.contacts + self.flight + self.air + self.charge + self.observe
     }

@@ -62,7 +62,7 @@ pub enum Verdict {
     Developing,
     /// Steady: the last two windows agree in flux and in q/m.
     Steady {
-        /// Start of the first steady window [s].
+        /// Start of the first steady window (s).
         since: f64,
         /// Mean flux over the two windows [kg/m/s].
         flux: f64,
@@ -182,7 +182,7 @@ impl WindowSeries {
 pub struct SteadyDetector {
     window: f64,
     tolerance: f64,
-    /// Windows that start before this time [s] are not compared (the start-up burst).
+    /// Windows that start before this time (s) are not compared (the start-up burst).
     after: f64,
     /// Index of the open window.
     index: u64,
@@ -193,8 +193,8 @@ pub struct SteadyDetector {
 }
 
 impl SteadyDetector {
-    /// A detector with window `window` [s], relative tolerance `tolerance`, comparing only
-    /// windows that start at or after `after` [s].
+    /// A detector with window `window` (s), relative tolerance `tolerance`, comparing only
+    /// windows that start at or after `after` (s).
     pub fn new(window: f64, tolerance: f64, after: f64) -> Self {
         Self {
             window,

@@ -10,10 +10,11 @@
 //!         speeds: [0.1, 0.25, 0.5, 1.0, 1.5, 2.2, 3.2, 4.6],   // the table's grid [m/s]
 //!         angles: [5.0, 10.0, 20.0, 35.0, 60.0, 90.0],    // [degrees below the horizontal]
 //!         repeat: 10,             // shots per (speed, angle)
-//!         strip: 0.02,            // length of the bed the table's shots hit [m]
+//!         strip: 0.02,            // length of the bed the table's shots hit (m)
 //!         seed: 1,                // of the table's bed and shots (not the run's seed)
 //!         midair_collisions: true, // airborne grains collide with each other (hard spheres)
 //!     ),
+//!     rest_time: 0.002,           // (s) a landed grain that lies still this long is a bed grain
 //! ),
 //! ```
 //!
@@ -60,11 +61,11 @@ pub struct SplashConfig {
     pub table: Option<PathBuf>,
     /// Impact speeds of the table's grid [m/s], ascending.
     pub speeds: Vec<f64>,
-    /// Impact angles below the horizontal [degrees], ascending, in (0, 90].
+    /// Impact angles below the horizontal (degrees), ascending, in (0, 90].
     pub angles: Vec<f64>,
     /// Shots per (speed, angle).
     pub repeat: u32,
-    /// Length of the strip of bed the shots hit [m] (the scene's bed depth and packing; periodic).
+    /// Length of the strip of bed the shots hit (m) (the scene's bed depth and packing; periodic).
     pub strip: f64,
     /// Seed of the table's bed and shots. Not the run's `seed`: the table is part of the model,
     /// so every replica of a sweep (`--seeds`) draws from the same measured shots.
@@ -97,19 +98,43 @@ impl Default for SplashConfig {
 }
 
 /// The `bed` section.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BedConfig {
     /// Which bed model.
     pub model: BedModelKind,
     /// The splash bed's statistics (used by `model: Splash`).
     pub splash: SplashConfig,
+    /// How long a saltating grain must lie still in the bed before it is a bed grain again (s;
+    /// positive, default `2e-3`): "a saltating grain that comes to rest in the bed without lifting off
+    /// again is neutralized" (DESIGN section 5), and this is how long it must not lift off. It is
+    /// physics, not numerics, so it is not the DEM's sleeping time (`dem.sleeping.time`, a few
+    /// contact times): a DEM grain that falls asleep sooner waits, asleep and still charged,
+    /// until it has been still for `rest_time` (a touch that moves it restarts the wait). 2 ms is
+    /// the rest time of the former build, whose sleeping time it was; shortening it to 0.17 ms
+    /// lowers the steady q/m of the 5 cm strip by 25 ± 5 % (docs/validation.md section 2.1). A
+    /// splash bed puts a grain that does not rebound to rest at once, whatever this is.
+    pub rest_time: f64,
 }
+
+impl Default for BedConfig {
+    fn default() -> Self {
+        Self {
+            model: BedModelKind::Dem,
+            splash: SplashConfig::default(),
+            rest_time: 2e-3,
+        }
+    }
+}
+
+/// The longest `bed.rest_time` (s): longer than a run's output interval, a grain would never
+/// count as a bed grain in practice.
+const MAX_REST_TIME: f64 = 1.0;
 
 /// Most shots per condition, and most conditions, of a splash table.
 const MAX_REPEAT: u32 = 10_000;
 const MAX_CONDITIONS: usize = 10_000;
-/// The longest strip a table is measured on [m]: each shot copies the bed.
+/// The longest strip a table is measured on (m): each shot copies the bed.
 const MAX_STRIP: f64 = 1.0;
 
 impl BedConfig {
@@ -123,8 +148,15 @@ impl BedConfig {
     }
 
     /// Checks the section (the grid whichever the model, the strip for a splash bed);
-    /// `mean_diameter` is the sizes' mean [m].
+    /// `mean_diameter` is the sizes' mean (m).
     pub fn validate(&self, mean_diameter: f64) -> Result<(), SceneError> {
+        if !(self.rest_time > 0.0 && self.rest_time <= MAX_REST_TIME) {
+            return Err(SceneError::invalid(
+                "bed.rest_time",
+                self.rest_time,
+                format!("the time a landed grain must lie still must be in (0, {MAX_REST_TIME}] s"),
+            ));
+        }
         let s = &self.splash;
         let ascending = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
         if s.speeds.is_empty()

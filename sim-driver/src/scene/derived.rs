@@ -4,7 +4,7 @@ use super::SceneParams;
 use super::validate::TYPICAL_PACKING;
 
 impl SceneParams {
-    /// The diameter edges of the size classes q/m is measured in [m]: `output.size_classes`, or,
+    /// The diameter edges of the size classes q/m is measured in (m): `output.size_classes`, or,
     /// when that is empty, from the sand (the geometric mean of a `Bidisperse` sand's sizes, a
     /// `Table`'s inner sieve edges, a `Lognormal`'s median, a `Uniform`'s middle; none for one
     /// size). `k` edges make `k + 1` classes, the first from 0, the last to infinity.
@@ -22,7 +22,7 @@ impl SceneParams {
         }
     }
 
-    /// Mean grain diameter of the size distribution [m] (the bed's own mean is measured on it).
+    /// Mean grain diameter of the size distribution (m) (the bed's own mean is measured on it).
     pub fn expected_mean_diameter(&self) -> f64 {
         self.bed.sizes.mean_diameter()
     }
@@ -109,9 +109,9 @@ impl SceneParams {
         let bound = wind::ColumnState::new(w).explicit_stability_bound();
         let heights = &self.scene.field.heights;
         let (t_c, dt2, dt2_bound) = (self.dem.contact_time(), self.dem.dt(), self.dem.dt_bound());
+        let quiet = self.dem.quiet_time();
         let (dt1, interval, t_max) = (self.flight.dt, self.output.interval, self.run.t_max);
-        // As the DEM counts them (`dem::World`): forgiving a rounding of 1e-12.
-        let substeps = (dt1 / dt2 * (1.0 - 1e-12)).ceil().max(1.0);
+        let substeps = self.dem.substeps(dt1) as f64;
         let steps_per_row = (interval / dt1).round().max(1.0);
         // As the run loop counts: rows until t_max, forgiving a rounding of the last one.
         let rows_over_t_max = (t_max / interval * (1.0 - 1e-9)).ceil();
@@ -160,6 +160,16 @@ impl SceneParams {
                     t_c / dt2,
                     dem::ACCURACY_STEPS,
                     self.scene.dem.min_steps_per_contact
+                ),
+            ),
+            Derived::new(
+                "dem: quiescence time before rest",
+                [quiet],
+                format!(
+                    "{quiet:.3e} s = {:.0} t_c (a grain in contact slower than dem.sleeping.speed \
+                     that long falls asleep; one accelerating from rest below {:.2} m/s² may)",
+                    quiet / t_c,
+                    self.scene.dem.sleeping.speed / quiet
                 ),
             ),
             Derived::new(

@@ -160,7 +160,7 @@ impl Scene {
             .expect("a scene always serializes")
     }
 
-    /// Applies `--set PATH=VALUE` overrides in order (see [`overrides`]).
+    /// Applies `--set PATH=VALUE` overrides in order (see the `overrides` module).
     pub fn apply_overrides(&mut self, overrides: &[String]) -> Result<(), SceneError> {
         for argument in overrides {
             overrides::apply(self, argument)?;

@@ -11,17 +11,17 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DomainConfig {
-    /// Period L of the domain along the wind, x [m] (default `0.5`), at most 5e6 mean diameters.
+    /// Period L of the domain along the wind, x (m) (default `0.5`), at most 5e6 mean diameters.
     /// Grains, contacts and the electric field are periodic in x.
     pub length: f64,
-    /// Depth of the generated bed [m] (default `2.5e-3`, ten mean diameters): grains are added
+    /// Depth of the generated bed (m) (default `2.5e-3`, ten mean diameters): grains are added
     /// while their resting centre lies below it.
     pub bed_depth: f64,
     /// Stop the bed at this many grains instead (default `None`: fill to `bed_depth`).
     pub grain_count: Option<usize>,
     /// The bed generator (default `AftMep(candidates: 4)`).
     pub generator: GeneratorConfig,
-    /// Depth below the bed surface that impacts may disturb [m] (default `1.0`: deeper than any
+    /// Depth below the bed surface that impacts may disturb (m) (default `1.0`: deeper than any
     /// bed, so every grain may wake): grains deeper than this sleep for the whole run (DESIGN
     /// section 3: deep layers never wake). A frozen layer is rigid and reflects the impact's
     /// energy back up: 4 mean diameters down (1e-3) it doubles the ejecta of a splash, 8 down
@@ -86,7 +86,7 @@ pub struct GrainsConfig {
     /// Grain density ρ_p [kg/m³], in [10, 30000] (default `2650`, quartz). Sets the mass
     /// `4/3 π R³ ρ_p`.
     pub density: f64,
-    /// Young's modulus E of the grain material [Pa] (default `7e10`, quartz). Used for the Hertz
+    /// Young's modulus E of the grain material (Pa) (default `7e10`, quartz). Used for the Hertz
     /// contact area of the charge model (not for the DEM spring, which is a modelling choice).
     pub youngs_modulus: f64,
     /// Poisson's ratio ν of the grain material (default `0.17`, quartz).
@@ -111,31 +111,31 @@ impl Default for GrainsConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputConfig {
-    /// Interval between output rows of `series.csv` and `profiles.csv` [s] (default `0.01`). A row
+    /// Interval between output rows of `series.csv` and `profiles.csv` (s) (default `0.01`). A row
     /// averages whole flight steps, so the interval must be a whole number of them (`flight.dt`, to
     /// a relative 1e-9; the run would otherwise round it to the nearest, so it is refused rather
     /// than silently changed), at most `run.steady_window` and `run.t_max`, and give at most 1e5
     /// rows over `run.t_max`.
     pub interval: f64,
-    /// Height of the horizontal bins of the profiles [m] (default `2e-3`).
+    /// Height of the horizontal bins of the profiles (m) (default `2e-3`).
     pub bin_height: f64,
-    /// Interval between particle snapshots [s]; `0` writes none (default `1.0`). Snapshots are taken
+    /// Interval between particle snapshots (s); `0` writes none (default `1.0`). Snapshots are taken
     /// at output rows: a non-zero interval is at least `interval`.
     pub snapshots: f64,
-    /// Top of the profiles, above the bed surface [m] (default `0.2`, the highest default field
+    /// Top of the profiles, above the bed surface (m) (default `0.2`, the highest default field
     /// height): `profiles.csv` has bins from the surface up to it, at least one and at most 1e4.
     pub profile_height: f64,
     /// Interval between checkpoints of a run, for `--resume` [s of simulated time] (default `0.25`).
     /// Checkpoints are written at output rows: at least `interval`.
     pub checkpoint: f64,
-    /// Diameter edges of the size classes q/m is also measured in [m], ascending (default `[]`:
+    /// Diameter edges of the size classes q/m is also measured in (m), ascending (default `[]`:
     /// from the sand: the geometric mean of a `Bidisperse` sand's two sizes, a `Table`'s inner
     /// sieve edges, a `Lognormal`'s median, a `Uniform`'s middle; one class for `Monodisperse`).
     pub size_classes: Vec<f64>,
 }
 
 impl OutputConfig {
-    /// Top of the profile bins above the surface [m].
+    /// Top of the profile bins above the surface (m).
     pub fn profile_top(&self) -> f64 {
         self.profile_height
     }
@@ -158,17 +158,17 @@ impl Default for OutputConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
-    /// Simulated time at which the run stops if it has not become steady [s] (default `5.0`): at
+    /// Simulated time at which the run stops if it has not become steady (s) (default `5.0`): at
     /// most 1e9 flight steps (`flight.dt`).
     pub t_max: f64,
-    /// Window of the running means of the flux and q/m for the steady-state test [s] (default
+    /// Window of the running means of the flux and q/m for the steady-state test (s) (default
     /// `0.5`).
     pub steady_window: f64,
     /// Relative change of the windowed flux and q/m below which each is steady (default `0.03`);
     /// a change smaller than the windows' own statistics can resolve counts as steady too
     /// (`saltation::steady`: a narrow strip's flux fluctuates by more than 3 % between windows).
     pub steady_tolerance: f64,
-    /// Windows that start before this time are not compared in the steady-state test [s]
+    /// Windows that start before this time are not compared in the steady-state test (s)
     /// (default `0.5`): the start-up burst of the initial disturbance decays within it
     /// (DESIGN section 8; docs/validation.md section 2.2).
     pub steady_after: f64,
@@ -202,15 +202,15 @@ pub struct InitConfig {
     pub speed_min: f64,
     /// Largest injection speed [m/s] (default `4.0`).
     pub speed_max: f64,
-    /// Largest angle below the horizontal [degrees] (default `15`): angles are uniform in
+    /// Largest angle below the horizontal (degrees) (default `15`): angles are uniform in
     /// `(0, angle_max)`, pointing downwind and down.
     pub angle_max: f64,
-    /// Height of the injected grains' centres above the bed surface [m] (default `0.005`).
+    /// Height of the injected grains' centres above the bed surface (m) (default `0.005`).
     pub height: f64,
 }
 
 impl InitConfig {
-    /// Number of grains injected on a strip of length `length` [m]: `⌈injected · length⌉`, at least
+    /// Number of grains injected on a strip of length `length` (m): `⌈injected · length⌉`, at least
     /// one for any `injected > 0` (a rounding of 1e-12 is forgiven, so that 800 per metre on 1 cm
     /// is 8 grains, not 9).
     pub fn count(&self, length: f64) -> usize {

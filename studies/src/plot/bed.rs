@@ -40,7 +40,7 @@ pub struct BedPicture<'a> {
     pub profile: &'a [(f64, f64)],
     /// Bulk packing fraction.
     pub bulk: f64,
-    /// Measured surface height [m].
+    /// Measured surface height (m).
     pub surface: f64,
 }
 

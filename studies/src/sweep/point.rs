@@ -27,7 +27,7 @@ pub struct PointResult {
     pub seed: u64,
     /// Whether the run became steady.
     pub steady: bool,
-    /// Start of the steady windows [s], if steady.
+    /// Start of the steady windows (s), if steady.
     pub t_steady: Option<f64>,
     /// Flux [kg/m/s] (steady, else over the last window, as `summary.json`).
     pub flux: f64,
@@ -37,9 +37,9 @@ pub struct PointResult {
     pub ey: Vec<f64>,
     /// Σq/Σm of the airborne grains near each output height [C/kg].
     pub q_over_m_heights: Vec<f64>,
-    /// Simulated time at the end [s].
+    /// Simulated time at the end (s).
     pub t_end: f64,
-    /// Wall time of the run, over every session [s].
+    /// Wall time of the run, over every session (s).
     pub wall_s: f64,
     /// Grains in the world.
     pub grains: usize,
@@ -83,7 +83,7 @@ pub fn finished(sweep: &Sweep, point: &Point) -> Option<PointResult> {
 pub enum PointEnd {
     /// Finished (now or earlier): its results.
     Done(PointResult),
-    /// Stopped at `--stop-at` with a checkpoint, at this time [s].
+    /// Stopped at `--stop-at` with a checkpoint, at this time (s).
     Stopped(f64),
 }
 

@@ -104,8 +104,9 @@ echo \"gather job $gather: after the array (log: {dir_text}/slurm/gather.out)\"
             .map_err(Error::io("set the permissions of", &file))?;
     }
     if n > DEFAULT_MAX_ARRAY {
-        eprintln!(
-            "warning: {n} array tasks: array indices must be below Slurm's MaxArraySize, {DEFAULT_MAX_ARRAY} by default (see `scontrol show config | grep MaxArraySize`)"
+        // Through the log (shown at the default level `warn`): a library does not print.
+        tracing::warn!(
+            "{n} array tasks: array indices must be below Slurm's MaxArraySize, {DEFAULT_MAX_ARRAY} by default (see `scontrol show config | grep MaxArraySize`)"
         );
     }
     Ok(path)

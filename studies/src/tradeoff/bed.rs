@@ -86,7 +86,7 @@ pub fn generate(spec: &BedSpec, seed: u64, candidates: usize) -> Result<Bed> {
 }
 
 /// `Σ r³ y`: the potential energy of the grains (spheres of mass `4/3 π r³ ρ_p`) in units of
-/// `4/3 π ρ_p g` [m⁴]: what minimum-energy placement minimizes.
+/// `4/3 π ρ_p g` (m⁴): what minimum-energy placement minimizes.
 pub fn potential_energy(bed: &Bed) -> f64 {
     bed.centers
         .iter()

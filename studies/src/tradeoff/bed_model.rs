@@ -138,7 +138,7 @@ pub struct ModelRuns {
     pub method: &'static str,
     /// The runs.
     pub runs: Vec<RunResult>,
-    /// The e-folding heights, one per run [m].
+    /// The e-folding heights, one per run (m).
     pub heights: Vec<f64>,
 }
 

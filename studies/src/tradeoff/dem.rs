@@ -116,11 +116,11 @@ pub struct Collision {
     pub law: Law,
     /// Validated parameters at the scene's default step.
     pub params: DemParams,
-    /// Grain radius [m].
+    /// Grain radius (m).
     pub radius: f64,
     /// Restitution the law is calibrated to.
     pub restitution: f64,
-    /// Exact contact time at [`IMPACT_SPEED`] [s].
+    /// Exact contact time at [`IMPACT_SPEED`] (s).
     pub contact_time: f64,
 }
 
@@ -129,9 +129,9 @@ pub struct Collision {
 pub struct CollisionOutcome {
     /// Restitution.
     pub restitution: f64,
-    /// Contact time [s].
+    /// Contact time (s).
     pub contact_time: f64,
-    /// Wall time of the stepping, set-up of the world excluded [s].
+    /// Wall time of the stepping, set-up of the world excluded (s).
     pub wall_s: f64,
 }
 
@@ -234,7 +234,7 @@ impl Collision {
     }
 
     /// The collision's relative errors `(restitution, contact time)` with `params`, averaged over
-    /// the phases, and the mean stepping time of one collision [s].
+    /// the phases, and the mean stepping time of one collision (s).
     pub fn errors(&self, params: &DemParams) -> Result<(f64, f64, f64)> {
         let (mut e, mut t, mut wall) = (0.0, 0.0, 0.0);
         for k in 0..PHASES {
@@ -253,11 +253,11 @@ impl Collision {
 pub struct SettlingBed {
     /// The law's parameters at the default step (gravity on).
     pub params: DemParams,
-    /// Grain radius [m].
+    /// Grain radius (m).
     pub radius: f64,
     /// Columns and rows of the lattice.
     pub shape: (usize, usize),
-    /// Contact time of the two grains, as the scene check computes it [s].
+    /// Contact time of the two grains, as the scene check computes it (s).
     pub contact_time: f64,
 }
 

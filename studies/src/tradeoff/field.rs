@@ -39,7 +39,7 @@ use super::{ChartSpec, Context, Point, StageReport};
 /// Airborne grains of the stage's layer (the default scene holds about 50 in steady saltation,
 /// several hundred while the flux develops).
 pub const AIRBORNE: usize = 200;
-/// E-folding height of the layer [m].
+/// E-folding height of the layer (m).
 pub const LAYER_HEIGHT: f64 = 0.01;
 
 /// Error measure at the measurement column.
@@ -54,13 +54,13 @@ pub const FORCE: &str = "field on the airborne grains (force qE): RMS |dE| / RMS
 /// A charged saltation layer and its geometry.
 #[derive(Clone, Debug)]
 pub struct Layer {
-    /// Grain centres [m] (y above the bed surface, the plane at y = 0).
+    /// Grain centres (m) (y above the bed surface, the plane at y = 0).
     pub positions: Vec<DVec2>,
     /// Line densities [C/m].
     pub line_densities: Vec<f64>,
-    /// Radii [m].
+    /// Radii (m).
     pub radii: Vec<f64>,
-    /// Period L [m].
+    /// Period L (m).
     pub period: f64,
     /// Permittivity [F/m].
     pub permittivity: f64,

@@ -24,7 +24,7 @@
 //! of default steps away. The stability map shows them on the second problem: a grain in its
 //! terminal motion in a uniform wind, perturbed by 1 % of its settling speed, integrated over
 //! `200/λ`. Below the bound the perturbation decays; just past it, it grows every step, and
-//! [`Relaxation::run`] stops with [`FlightFailure::Unstable`], which names the bound. For the hop,
+//! [`Relaxation::amplification`] stops with [`FlightFailure::Unstable`], which names the bound. For the hop,
 //! accuracy fails long before stability: at `Δt1 = 1e-2 s` Euler is already off by several percent.
 
 use crate::Result;
@@ -37,11 +37,11 @@ use sim_driver::flight::{DragLaw, FlightConfig, FlightIntegrator};
 const GRAVITY: f64 = 9.81;
 /// Lift-off speed of the hop [m/s] (typical of saltation: a few times u*).
 pub const LAUNCH_SPEED: f64 = 1.0;
-/// Lift-off angle from the horizontal [degrees].
+/// Lift-off angle from the horizontal (degrees).
 pub const LAUNCH_ANGLE_DEG: f64 = 60.0;
-/// Step of the reference hop (RK4) [s].
+/// Step of the reference hop (RK4) (s).
 pub const REFERENCE_DT: f64 = 1e-6;
-/// The hop gives up after this simulated time [s] (a hop takes about 0.2 s).
+/// The hop gives up after this simulated time (s) (a hop takes about 0.2 s).
 const MAX_FLIGHT_TIME: f64 = 10.0;
 /// Real-axis stability limit `|z|` of the classical RK4 (`|R(−z)| = 1`).
 pub const RK4_REAL_LIMIT: f64 = 2.785_293_563;
@@ -82,7 +82,7 @@ pub enum FlightFailure {
     Unstable {
         /// The scheme.
         scheme: &'static str,
-        /// The step [s].
+        /// The step (s).
         dt: f64,
         /// Growth of the perturbation when stopped.
         growth: f64,
@@ -92,7 +92,7 @@ pub enum FlightFailure {
         steps: usize,
         /// Largest drag relaxation rate `|∂a/∂v|` [1/s].
         rate: f64,
-        /// The stability bound [s].
+        /// The stability bound (s).
         bound: f64,
         /// The scheme's real-axis limit `Δt λ`.
         limit: f64,
@@ -102,7 +102,7 @@ pub enum FlightFailure {
     NonFinite {
         /// The scheme.
         scheme: &'static str,
-        /// The step [s].
+        /// The step (s).
         dt: f64,
         /// Steps taken.
         steps: usize,
@@ -112,9 +112,9 @@ pub enum FlightFailure {
     NoLanding {
         /// The scheme.
         scheme: &'static str,
-        /// The step [s].
+        /// The step (s).
         dt: f64,
-        /// The time limit [s].
+        /// The time limit (s).
         limit: f64,
     },
 }
@@ -122,9 +122,9 @@ pub enum FlightFailure {
 /// A grain in the clean-air log-law wind of a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grain {
-    /// Radius [m].
+    /// Radius (m).
     pub radius: f64,
-    /// Mass [kg].
+    /// Mass (kg).
     pub mass: f64,
     /// Air density [kg/m³].
     pub air_density: f64,
@@ -136,7 +136,7 @@ pub struct Grain {
     pub u_star: f64,
     /// Von Kármán constant.
     pub kappa: f64,
-    /// Roughness height y0 [m] (the wind vanishes below it).
+    /// Roughness height y0 (m) (the wind vanishes below it).
     pub roughness: f64,
 }
 
@@ -225,11 +225,11 @@ impl Grain {
 /// What a hop measured.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hop {
-    /// Horizontal distance from lift-off to landing [m].
+    /// Horizontal distance from lift-off to landing (m).
     pub length: f64,
     /// Speed at landing [m/s].
     pub impact_speed: f64,
-    /// Flight time [s].
+    /// Flight time (s).
     pub duration: f64,
     /// Full steps taken (plus the partial landing step).
     pub steps: usize,
@@ -240,7 +240,7 @@ pub struct Hop {
 pub struct HopProblem {
     /// The grain and the wind.
     pub grain: Grain,
-    /// Launch height above the bed surface (one radius: resting on the surface) [m].
+    /// Launch height above the bed surface (one radius: resting on the surface) (m).
     pub launch_height: f64,
     /// Launch velocity [m/s].
     pub launch_velocity: DVec2,
@@ -309,7 +309,7 @@ impl HopProblem {
         self.fly(FlightIntegrator::Rk4, REFERENCE_DT)
     }
 
-    /// The drag time `τ_r = 4 D ρ_p / (3 C_D ρ_a |u − v|)` at lift-off [s].
+    /// The drag time `τ_r = 4 D ρ_p / (3 C_D ρ_a |u − v|)` at lift-off (s).
     pub fn launch_drag_time(&self) -> f64 {
         let g = &self.grain;
         let rel = DVec2::new(g.wind(self.launch_height), 0.0) - self.launch_velocity;
@@ -374,7 +374,7 @@ impl Relaxation {
         }
     }
 
-    /// The scheme's stability bound for this problem [s].
+    /// The scheme's stability bound for this problem (s).
     pub fn bound(&self, scheme: FlightIntegrator) -> f64 {
         stability_limit(scheme) / self.rate
     }
@@ -428,7 +428,7 @@ impl Relaxation {
     }
 }
 
-/// The steps `Δt1` of the hop sweep [s].
+/// The steps `Δt1` of the hop sweep (s).
 pub fn hop_steps(quick: bool) -> Vec<f64> {
     if quick {
         vec![2e-5, 1e-4, 5e-4, 2e-3, 1e-2]

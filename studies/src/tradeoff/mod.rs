@@ -169,7 +169,7 @@ impl<'a> Context<'a> {
 /// the median per-call time of `repeats` batches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Timing {
-    /// Shortest batch [s] (default 0.02: well above the clock's resolution and a scheduler tick).
+    /// Shortest batch (s) (default 0.02: well above the clock's resolution and a scheduler tick).
     pub min_batch: f64,
     /// Batches whose median is taken (default 3).
     pub repeats: usize,
@@ -193,7 +193,7 @@ impl Timing {
         }
     }
 
-    /// Calls `f` in batches (see [`Timing`]) and returns the median time per call [s] and the
+    /// Calls `f` in batches (see [`Timing`]) and returns the median time per call (s) and the
     /// result of the first call. `f` must compute the same thing every call.
     pub fn measure<T>(&self, mut f: impl FnMut() -> T) -> (f64, T) {
         let start = Instant::now();
@@ -243,7 +243,7 @@ pub struct Point {
     pub knob: String,
     /// The knob's value.
     pub setting: f64,
-    /// Wall time of the point [s] (median per call; see [`Timing`]); for a refused setting the time
+    /// Wall time of the point (s) (median per call; see [`Timing`]); for a refused setting the time
     /// to refuse.
     pub wall_s: f64,
     /// The error against the reference, in the unit `error_measure` names; NaN when the method

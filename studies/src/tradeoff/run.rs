@@ -45,6 +45,7 @@
 //! is what brute force on the whole bed would integrate), and the tests assert the cost from
 //! those counts, never from times.
 
+use dem::QuietTime;
 use std::time::Instant;
 
 use crate::{Error, Result};
@@ -84,13 +85,13 @@ pub const WAKE_SPEEDS: [f64; 5] = [5e-3, 1e-2, 2e-2, 5e-2, 1e-1];
 /// The strip the stage runs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Strip {
-    /// `domain.length` [m].
+    /// `domain.length` (m).
     pub length: f64,
-    /// `run.t_max` [s].
+    /// `run.t_max` (s).
     pub t_max: f64,
-    /// Start of the averaging window [s] (after the injected grains' first impacts).
+    /// Start of the averaging window (s) (after the injected grains' first impacts).
     pub window_start: f64,
-    /// `output.interval` [s]: one row per interval.
+    /// `output.interval` (s): one row per interval.
     pub interval: f64,
     /// Grains injected on the strip (sent as `init.injected`, per metre: `injected / length`).
     pub injected: usize,
@@ -150,8 +151,8 @@ pub enum Method {
     Sleeping {
         /// `dem.sleeping.speed` [m/s].
         speed: f64,
-        /// `dem.sleeping.time` [s].
-        time: f64,
+        /// `dem.sleeping.time`.
+        time: QuietTime,
         /// `dem.sleeping.wake_speed` [m/s].
         wake_speed: f64,
     },
@@ -191,7 +192,7 @@ impl Method {
                 "modules.multirate=true".into(),
                 "dem.sleeping.enabled=true".into(),
                 format!("dem.sleeping.speed={speed:e}"),
-                format!("dem.sleeping.time={time:e}"),
+                format!("dem.sleeping.time={time}"),
                 format!("dem.sleeping.wake_speed={wake_speed:e}"),
             ],
         }
@@ -335,7 +336,7 @@ impl Deviation {
 /// One output row of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// Flux Q [kg/m/s].
     pub flux: f64,
@@ -352,7 +353,7 @@ pub struct Row {
 /// What one run measured and cost.
 #[derive(Clone, Debug)]
 pub struct RunResult {
-    /// Wall time of the stepping (bed generation excluded) [s].
+    /// Wall time of the stepping (bed generation excluded) (s).
     pub wall_s: f64,
     /// Grain-steps integrated (DEM sub-steps of contact-active grains plus one per free grain
     /// per flight step).
@@ -371,7 +372,7 @@ pub struct RunResult {
     pub rows: Vec<Row>,
     /// Window means: flux [kg/m/s], Σq/Σm [C/kg] (rows weighted by airborne mass), E_y [V/m].
     pub means: [f64; 3],
-    /// E-folding height of the window's mean horizontal flux profile [m] (`None`: no flux).
+    /// E-folding height of the window's mean horizontal flux profile (m) (`None`: no flux).
     pub e_folding: Option<f64>,
     /// The largest overlap any contact reached, as a fraction of the sum of radii.
     pub worst_overlap_ratio: f64,
@@ -407,12 +408,11 @@ pub fn simulate(params: &SceneParams, strip: &Strip) -> Result<RunResult> {
     let rows = rows.rows;
     let wall_s = start.elapsed().as_secs_f64();
     let c = sim.counters();
-    let dt2 = params.dem.dt();
     Ok(RunResult {
         wall_s,
         particle_steps: c.particle_steps,
         grains: sim.bed().len(),
-        substeps_per_flight_step: ((dt1 / dt2) * (1.0 - 1e-12)).ceil().max(1.0) as u64,
+        substeps_per_flight_step: params.dem.substeps(dt1),
         flight_steps: c.flight_steps,
         bed_impacts: c.bed_impacts,
         lift_offs: c.lift_offs,
@@ -501,7 +501,7 @@ pub struct MethodRuns {
 }
 
 impl MethodRuns {
-    /// Mean wall time per run [s].
+    /// Mean wall time per run (s).
     pub fn wall_s(&self) -> f64 {
         self.runs.iter().map(|r| r.wall_s).sum::<f64>() / self.runs.len() as f64
     }

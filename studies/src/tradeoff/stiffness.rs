@@ -49,7 +49,7 @@ use sim_driver::scene::SceneParams;
 
 /// Shots per impact angle of the splash part (quick: 2).
 pub const SPLASH_SHOTS: u64 = 24;
-/// Impact angles of the splash part [degrees] (Beladjine et al.'s 10°, 40° and 90°).
+/// Impact angles of the splash part (degrees) (Beladjine et al.'s 10°, 40° and 90°).
 pub const SPLASH_ANGLES: [f64; 3] = [10.0, 40.0, 90.0];
 
 /// Method label: the step series at the scene's stiffness.
@@ -191,7 +191,7 @@ pub struct Measured {
     pub worst_overlap: f64,
     /// Sub-steps per flight step.
     pub substeps: f64,
-    /// Wall time of the runs until one stopped (the cost of finding out) [s].
+    /// Wall time of the runs until one stopped (the cost of finding out) (s).
     pub elapsed_s: f64,
 }
 
@@ -244,7 +244,7 @@ fn measure(ctx: &Context<'_>, setting: Setting, strip: &Strip) -> Result<Measure
         set.push(format!("seed={seed}"));
         set.push("bed.model=Dem".into());
         let p = setting.apply(ctx.params, &set)?;
-        substeps = (p.flight.dt / p.dem.dt() * (1.0 - 1e-12)).ceil();
+        substeps = p.dem.substeps(p.flight.dt) as f64;
         match simulate(&p, strip) {
             Ok(r) => {
                 worst_overlap = worst_overlap.max(r.worst_overlap_ratio);

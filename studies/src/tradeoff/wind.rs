@@ -36,9 +36,9 @@ use super::{ChartSpec, Context, Point, StageReport};
 
 /// Fraction of the stress the grains carry at the bed in the stage's transient.
 pub const GRAIN_STRESS_FRACTION: f64 = 0.5;
-/// Height scale of the grain-borne stress [m].
+/// Height scale of the grain-borne stress (m).
 pub const GRAIN_LAYER: f64 = 5e-3;
-/// Step of the converged transient (Crank–Nicolson) [s].
+/// Step of the converged transient (Crank–Nicolson) (s).
 pub const REFERENCE_DT: f64 = 1e-6;
 
 /// Error measure of the time-step panel, steady drag.
@@ -64,7 +64,7 @@ pub const EXPLICIT: &str = "Explicit (forward Euler)";
 /// The cells sweep's label.
 pub const CELLS: &str = "Implicit (backward Euler) on N cells";
 
-/// Interval over which the grains' drag is held constant [s]: the flight step at which the
+/// Interval over which the grains' drag is held constant (s): the flight step at which the
 /// coupled run updates it.
 pub const FORCE_INTERVAL: f64 = 1e-4;
 /// Relative size of the per-cell, per-interval fluctuation of the drag in the fluctuating
@@ -76,7 +76,7 @@ pub const FLUCTUATION: f64 = 0.5;
 pub struct Transient {
     /// The column's parameters (the scene's, with the cells and scheme of this run).
     pub params: WindParams,
-    /// Duration `T` [s], a whole number of [`FORCE_INTERVAL`]s.
+    /// Duration `T` (s), a whole number of [`FORCE_INTERVAL`]s.
     pub duration: f64,
     /// The drag in each cell for each force interval [N/m²] (`intervals × cells`, row-major).
     forces: Vec<Vec<f64>>,
@@ -199,7 +199,7 @@ impl Transient {
         Ok(column)
     }
 
-    /// The forward-Euler stability bound of the initial (log-law) profile [s].
+    /// The forward-Euler stability bound of the initial (log-law) profile (s).
     pub fn explicit_bound(&self) -> f64 {
         ExplicitColumn::new(&self.params).stability_bound()
     }
@@ -220,7 +220,7 @@ impl Transient {
 /// How a transient is stepped for a requested step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Schedule {
-    /// The step taken [s].
+    /// The step taken (s).
     pub dt: f64,
     /// Steps per force interval (1 when a step spans several).
     pub substeps: usize,
@@ -264,7 +264,7 @@ pub fn max_difference_on(coarse: &Transient, u: &[f64], fine: &dyn WindColumn, s
         / scale
 }
 
-/// The implicit schemes' steps [s].
+/// The implicit schemes' steps (s).
 pub fn implicit_steps(quick: bool) -> Vec<f64> {
     if quick {
         vec![1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5]

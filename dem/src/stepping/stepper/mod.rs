@@ -192,7 +192,7 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
             h: 0.5 * dt,
             half_skin_sq: 0.25 * p.skin() * p.skin(),
             sleep_speed_sq: s.speed * s.speed,
-            sleep_time: s.time as f32,
+            sleep_time: p.quiet_time() as f32,
             sleeping: s.enabled,
             fail_ratio_floor: 0.25 * p.scene().r_min / p.scene().r_max,
             wake_speed: s.wake_speed,

@@ -18,7 +18,7 @@ pub const TYPICAL_PACKING: f64 = 0.83;
 /// The largest bed the driver accepts: beyond this the bed alone needs gigabytes and a run hours.
 pub const MAX_GRAINS: f64 = 5.0e6;
 
-/// Grain diameters the driver accepts [m]: from fine dust to fine gravel. Below, the contact step
+/// Grain diameters the driver accepts (m): from fine dust to fine gravel. Below, the contact step
 /// of the lightest pair underflows (and cohesion, which the model lacks, rules); above, a grain no
 /// longer saltates.
 const DIAMETER_RANGE: (f64, f64) = (1e-6, 1e-2);
@@ -34,11 +34,11 @@ const U_STAR_RANGE: (f64, f64) = (1e-3, 10.0);
 /// von Kármán constants the driver accepts (measured: 0.38–0.42).
 const KAPPA_RANGE: (f64, f64) = (0.1, 1.0);
 
-/// The thinnest wind-column length the driver accepts (roughness, lowest cell) [m]: a nanometre,
+/// The thinnest wind-column length the driver accepts (roughness, lowest cell) (m): a nanometre,
 /// a few water molecules.
 const MIN_WIND_LENGTH: f64 = 1e-9;
 
-/// The tallest wind column the driver accepts [m]: the atmospheric surface layer.
+/// The tallest wind column the driver accepts (m): the atmospheric surface layer.
 const MAX_WIND_HEIGHT: f64 = 1e3;
 
 /// At most this many contact steps Δt2 per flight step Δt1.
