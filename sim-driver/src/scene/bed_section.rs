@@ -111,9 +111,11 @@ pub struct BedConfig {
     /// physics, not numerics, so it is not the DEM's sleeping time (`dem.sleeping.time`, a few
     /// contact times): a DEM grain that falls asleep sooner waits, asleep and still charged,
     /// until it has been still for `rest_time` (a touch that moves it restarts the wait). 2 ms is
-    /// the rest time of the former build, whose sleeping time it was; shortening it to 0.17 ms
-    /// lowers the steady q/m of the 5 cm strip by 25 ± 5 % (docs/validation.md section 2.1). A
-    /// splash bed puts a grain that does not rebound to rest at once, whatever this is.
+    /// the rest time of the former build, whose sleeping time it was. With sleeping on, 0.17 ms
+    /// instead moves the steady q/m of the 5 cm strip by 6 ± 5 %; with sleeping off, where the
+    /// ringing top layer is seldom still that long, 2 ms gives three times the q/m of 0.17 ms
+    /// (docs/validation.md section 2.1). A splash bed puts a grain that does not rebound to rest
+    /// at once, whatever this is.
     pub rest_time: f64,
 }
 
