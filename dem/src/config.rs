@@ -292,7 +292,7 @@ impl Default for SleepingConfig {
 /// rebound, restitution, rebound angle and ejecta unchanged within their errors from 588 t_c (the
 /// former 2 ms) down to 6 t_c, for 1.4 times fewer grain-steps per shot at 50 t_c; in the
 /// coupled run (section 2.1) the steady flux and layer height stay within 5 % and 17 % of
-/// sleeping off, for 1.8 times fewer grain-steps than 2 ms. 50 t_c is the shortest time that
+/// sleeping off, for 1.8 times fewer grain-steps than 2 ms. 50 t_c is the shortest time tried that
 /// keeps `speed / time` (the slowest start from rest that is seen before it freezes) below g, at
 /// the default stiffness and speed threshold.
 pub const QUIET_CONTACT_TIMES: f64 = 50.0;
