@@ -598,21 +598,17 @@ impl Simulation {
                 _ => self.neutralize(i, &model),
             }
         }
-        if !self.pending_rests.is_empty() {
-            let due: Vec<usize> = self
-                .pending_rests
-                .iter()
-                .filter(|&(_, &at)| at <= now + 1e-9 * dt1)
-                .map(|(&i, _)| i)
-                .collect();
-            for i in due {
-                self.pending_rests.remove(&i);
-                // Still since then: asleep, or awake with its clock running the whole time (the
-                // clock is summed in single precision: a flight step of slack).
-                let still = self.bed.is_asleep(i) || self.bed.quiet_time(i) >= rest_time - dt1;
-                if self.saltating[i] && still {
-                    self.neutralize(i, &model);
-                }
+        let due: Vec<usize> = self
+            .pending_rests
+            .extract_if(.., |_, at| *at <= now + 1e-9 * dt1)
+            .map(|(i, _)| i)
+            .collect();
+        for i in due {
+            // Still since then: asleep, or awake with its clock running the whole time (the
+            // clock is summed in single precision: a flight step of slack).
+            let still = self.bed.is_asleep(i) || self.bed.quiet_time(i) >= rest_time - dt1;
+            if self.saltating[i] && still {
+                self.neutralize(i, &model);
             }
         }
         // Lift-off: a bed grain whose bottom has cleared the surface with no contact saltates,
@@ -643,7 +639,6 @@ impl Simulation {
         // Its open contacts will not charge it: it is a bed grain now.
         self.open_contacts.retain(|_, (g, _)| *g != i);
         self.open_collisions.retain(|(a, b), _| *a != i && *b != i);
-        self.pending_rests.remove(&i);
     }
 
     /// Grows the per-grain state to the bed model's grains: a splash bed adds a grain for an

@@ -445,8 +445,6 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
     /// The pairs of a full build (every mobile grain queried, its reference set to where it is),
     /// into `self.pairs`.
     fn full_pairs(&mut self, store: &mut WorldStorage, mobile: &[u32]) {
-        let length = store.params.scene().length;
-        let half_skin = 0.5 * store.params.skin();
         // Broad phase: mobile grains query, sleeping grains are targets, the rest is ignored.
         let gr = &store.grains;
         store.roles.clear();
@@ -458,23 +456,32 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
         for &g in mobile {
             store.roles[g as usize] = Role::Query;
         }
-        store.extents.clear();
-        store
-            .extents
-            .extend(gr.radius.iter().map(|r| r + half_skin));
-        let q = PairQuery {
-            length,
-            positions: &gr.pos,
-            extents: &store.extents,
-            roles: &store.roles,
-            queries: mobile,
-            max_extent: store.params.scene().r_max + half_skin,
-            moved: store.moved_nlist.hint(),
-        };
-        store.nlist_bp.find_pairs(&q, &mut self.pairs);
-        store.moved_nlist.clear();
+        skin_pairs(store, mobile, &mut self.pairs);
         for &g in mobile {
-            self.ref_pos[g as usize] = gr.pos[g as usize];
+            self.ref_pos[g as usize] = store.grains.pos[g as usize];
         }
     }
+}
+
+/// The broad phase of the neighbour list: the pairs of `queries` with the grains `store.roles`
+/// marks (set by the caller), every grain enlarged by half the skin, into `out`; the broad
+/// phase's hint of the grains moved since its last search is used up.
+pub(super) fn skin_pairs(store: &mut WorldStorage, queries: &[u32], out: &mut Vec<[u32; 2]>) {
+    let half_skin = 0.5 * store.params.skin();
+    let gr = &store.grains;
+    store.extents.clear();
+    store
+        .extents
+        .extend(gr.radius.iter().map(|r| r + half_skin));
+    let q = PairQuery {
+        length: store.params.scene().length,
+        positions: &gr.pos,
+        extents: &store.extents,
+        roles: &store.roles,
+        queries,
+        max_extent: store.params.scene().r_max + half_skin,
+        moved: store.moved_nlist.hint(),
+    };
+    store.nlist_bp.find_pairs(&q, out);
+    store.moved_nlist.clear();
 }

@@ -21,7 +21,8 @@
 //! references (`StepperState::list`) gets the same list, order and sums as the original.
 
 use super::ContactStepper;
-use crate::broad_phase::{PairQuery, Role, within_reach};
+use super::neighbour_list::skin_pairs;
+use crate::broad_phase::{Role, within_reach};
 use crate::contact::{NormalLaw, RollingLaw, TangentialLaw};
 use crate::stepping::records::NONE;
 use crate::storage::WorldStorage;
@@ -165,25 +166,11 @@ impl<N: NormalLaw, T: TangentialLaw, R: RollingLaw> ContactStepper<N, T, R> {
                         Role::Ignore
                     }
                 }));
-            store.extents.clear();
-            store
-                .extents
-                .extend(gr.radius.iter().map(|r| r + half_skin));
-            let q = PairQuery {
-                length,
-                positions: &gr.pos,
-                extents: &store.extents,
-                roles: &store.roles,
-                queries: &self.q_mobile,
-                max_extent: store.params.scene().r_max + half_skin,
-                moved: store.moved_nlist.hint(),
-            };
-            store.nlist_bp.find_pairs(&q, &mut self.found);
-            store.moved_nlist.clear();
+            skin_pairs(store, &self.q_mobile, &mut self.found);
             self.pairs.extend_from_slice(&self.found);
         }
         for &g in &self.q_mobile {
-            self.ref_pos[g as usize] = gr.pos[g as usize];
+            self.ref_pos[g as usize] = store.grains.pos[g as usize];
         }
         for &g in mobile.iter().chain(&self.q_asleep) {
             self.mark[g as usize] = 0;
