@@ -77,6 +77,26 @@ fn a_table_is_read_back_and_refused_for_another_sand_or_when_damaged() {
             );
         }
     }
+    // The two shots of a condition spin at the midpoints of the halves of the default range of
+    // rolling, (−1, 1): −0.5 and +0.5 of rolling; a grain leaves its impact spinning (the DEM's
+    // friction), and the table keeps that spin for the splash bed to carry.
+    for pair in table.shots.chunks(2) {
+        let rolling: Vec<f64> = pair
+            .iter()
+            .map(|s| splash::rolling_fraction(s.spin, s.radius, s.speed))
+            .collect();
+        assert!(
+            (rolling[0] + 0.5).abs() < 1e-12 && (rolling[1] - 0.5).abs() < 1e-12,
+            "{rolling:?}"
+        );
+    }
+    assert!(
+        table
+            .shots
+            .iter()
+            .any(|s| s.rebound.is_some() && s.rebound_spin != 0.0),
+        "no rebound left spinning"
+    );
 
     // Another stiffness: refused, naming the section that differs; the error is the table
     // variant, naming the file, with the splash crate's reason as its cause.

@@ -28,10 +28,15 @@ const GRAVITY: f64 = 9.8;
 fn impacts(seed: u64) -> Vec<Impact> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..IMPACTS)
-        .map(|_| Impact {
-            speed: rng.random_range(0.1..5.0),
-            angle_deg: rng.random_range(5.0..90.0),
-            radius: rng.random_range(7.5e-5..2.0e-4),
+        .map(|_| {
+            let (speed, radius) = (rng.random_range(0.1..5.0), rng.random_range(7.5e-5..2.0e-4));
+            Impact {
+                speed,
+                angle_deg: rng.random_range(5.0..90.0),
+                radius,
+                // Between rolling against and with the motion, as saltating grains arrive.
+                spin: rng.random_range(-1.0..1.0) * speed / radius,
+            }
         })
         .collect()
 }
@@ -59,11 +64,15 @@ fn table() -> SplashTable {
         for &a in &angles {
             for _ in 0..10 {
                 let radius = rng.random_range(7.5e-5..2.0e-4);
+                // A table fired with spins, as `aeolian splash --table` fires them (Kok & Renno
+                // ignore them; the resampler matches them).
+                let spin = rng.random_range(-1.0..1.0) * v / radius;
                 let o = f.splash(
                     &Impact {
                         speed: v,
                         angle_deg: a,
                         radius,
+                        spin,
                     },
                     &mut rng,
                 );
@@ -71,7 +80,9 @@ fn table() -> SplashTable {
                     speed: v,
                     angle_deg: a,
                     radius,
+                    spin,
                     rebound: o.rebound,
+                    rebound_spin: o.rebound_spin,
                     ejecta: o.ejecta,
                     contacts: o.contacts,
                 });

@@ -167,7 +167,14 @@ pub fn fire(
     shot: u64,
 ) -> Result<Shot> {
     let r = 0.5 * bed.mean_diameter;
-    Ok(fire_recorded(params, bed, speed, angle, x, shot, r, Approach::Ballistic)?.0)
+    let aim = Aim {
+        speed,
+        angle,
+        x,
+        radius: r,
+        spin: 0.0,
+    };
+    Ok(fire_recorded(params, bed, &aim, shot, Approach::Ballistic)?.0)
 }
 
 /// How a shot's grain approaches the bed.
@@ -184,21 +191,43 @@ pub enum Approach {
     Straight,
 }
 
-/// Fires one shot of a grain of radius `r` and records, beside the [`Shot`], what a splash table
-/// keeps of it ([`splash::TableShot`]): the rebound and the ejecta as they leave the surface
-/// (their velocity when their bottom first clears y_s + D̄, carried back ballistically to the
-/// surface height: exact, there being no wind), and the impactor's contacts with bed grains until
-/// it cleared the surface (or the end of the window).
+/// What a shot fires: a grain of `radius` at `speed` and `angle` (degrees below the horizontal,
+/// moving in +x) onto the surface at `x`, spinning at `spin` (rad/s, counter-clockwise positive:
+/// −speed/radius is rolling the way it moves, as a grain that left its last impact rolling
+/// arrives).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aim {
+    /// Impact speed [m/s].
+    pub speed: f64,
+    /// Impact angle below the horizontal (degrees).
+    pub angle: f64,
+    /// Aimed x (m).
+    pub x: f64,
+    /// Impactor radius (m).
+    pub radius: f64,
+    /// Impactor angular velocity (rad/s).
+    pub spin: f64,
+}
+
+/// Fires one shot `aim` and records, beside the [`Shot`], what a splash table keeps of it
+/// ([`splash::TableShot`]): the rebound and the ejecta as they leave the surface (their velocity
+/// when their bottom first clears y_s + D̄, carried back ballistically to the surface height:
+/// exact, there being no wind; their spin then, which nothing changes in free flight), and the
+/// impactor's contacts with bed grains until it cleared the surface (or the end of the window).
 pub fn fire_recorded(
     params: &SceneParams,
     bed: &SettledBed,
-    speed: f64,
-    angle: f64,
-    x: f64,
+    aim: &Aim,
     shot: u64,
-    r: f64,
     approach: Approach,
 ) -> Result<(Shot, splash::TableShot)> {
+    let &Aim {
+        speed,
+        angle,
+        x,
+        radius: r,
+        spin,
+    } = aim;
     let mut world = World::from_state(params.dem.clone(), bed.state.clone())?;
     let d = bed.mean_diameter;
     let gravity = params.dem.gravity();
@@ -219,6 +248,7 @@ pub fn fire_recorded(
         }
     };
     let p = world.add_grain(Grain::at_rest(p0, r).with_velocity(v0))?;
+    world.angular_velocities_mut()[p] = spin;
     let n_bed = p;
     // The force that cancels gravity on a straight approach (zero otherwise, or once touched).
     let mut external = vec![DVec2::ZERO; n_bed + 1];
@@ -232,6 +262,7 @@ pub fn fire_recorded(
     let mut recorded_ejecta = Vec::new();
     let mut contacts = Vec::new();
     let mut rebound_at_clear: Option<DVec2> = None;
+    let mut rebound_spin = 0.0;
     // Carries a grain seen at height `h` above the surface with velocity `v` back to the
     // surface along its ballistic path: the velocity there and the time it took.
     let to_surface = |v: DVec2, h: f64| -> (DVec2, f64) {
@@ -306,6 +337,7 @@ pub fn fire_recorded(
                 // left its last contact with (or this one if it never touched, which cannot be).
                 rebound = Some(released.unwrap_or(v));
                 rebound_at_clear = Some(to_surface(v, q.y - r - bed.surface).0);
+                rebound_spin = world.angular_velocities()[p];
             }
         }
         was_touching = touching;
@@ -319,6 +351,7 @@ pub fn fire_recorded(
                     radius: ri,
                     velocity: v0,
                     dx: wrap_dx(qi.x - v0.x * back - x),
+                    spin: world.angular_velocities()[i],
                 });
             }
         }
@@ -352,7 +385,9 @@ pub fn fire_recorded(
         speed,
         angle_deg: angle,
         radius: r,
+        spin,
         rebound: rebound_at_clear,
+        rebound_spin,
         ejecta: recorded_ejecta,
         contacts,
     };

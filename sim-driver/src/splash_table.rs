@@ -5,7 +5,8 @@
 //! `bed.splash.strip` (2 cm, 80 D̄ for the default sand: a splash spans about ten) is settled
 //! once, as `aeolian splash` settles it, and every (speed, angle) of `bed.splash.speeds ×
 //! angles` gets `repeat` shots at random x, each with an impactor drawn from the scene's size
-//! distribution (the table then holds the size dependence the resampler uses), approaching on a
+//! distribution and spinning at its own part of `bed.splash.rolling` (the table then holds the
+//! size and the spin dependence the resampler matches), approaching on a
 //! straight line at exactly the impact velocity ([`Approach::Straight`]: a slow grazing impact
 //! cannot be fired from above the bed under gravity). Shots are
 //! independent and run in parallel; each has its own random numbers from the scene seed, so a
@@ -38,14 +39,14 @@ use rayon::prelude::*;
 use splash::{KokRenno, KokRennoParams, SplashFunction, SplashTable, TableResampler};
 
 use crate::scene::{SceneParams, SplashSource};
-use crate::splash_shot::{Approach, SettledBed, Shot, fire_recorded, settle};
+use crate::splash_shot::{Aim, Approach, SettledBed, Shot, fire_recorded, settle};
 use crate::{Error, Result};
 
 /// A stream of the scene seed for the table's shots.
 const TABLE_STREAM: u64 = 0x7ab1_e5b1_a500_0001;
 
 /// Version of the shot protocol (a change in how a shot is measured changes every table).
-const PROTOCOL: &str = "aeolian-splash-1: settle 1 ms, 15 ms window, clear by D̄";
+const PROTOCOL: &str = "aeolian-splash-2: settle 1 ms, 15 ms window, clear by D̄, spin recorded";
 
 fn json(v: &impl serde::Serialize) -> String {
     serde_json::to_string(v).unwrap_or_default()
@@ -73,6 +74,7 @@ fn protocol(params: &SceneParams) -> BTreeMap<String, String> {
         ("protocol.speeds".into(), json(&sp.speeds)),
         ("protocol.angles".into(), json(&sp.angles)),
         ("protocol.repeat".into(), json(&sp.repeat)),
+        ("protocol.rolling".into(), json(&sp.rolling)),
         ("protocol.strip".into(), json(&sp.strip)),
         ("protocol.seed".into(), json(&sp.seed)),
         ("protocol.flight_dt".into(), json(&params.flight.dt)),
@@ -133,8 +135,18 @@ pub fn measure(
         for &angle in &sp.angles {
             for shot in 0..u64::from(sp.repeat) {
                 let x = rng.random_range(0.0..strip.bed.length);
-                let r = 0.5 * strip.bed.sizes.sample(&mut rng);
-                jobs.push((speed, angle, shot, x, r));
+                let radius = 0.5 * strip.bed.sizes.sample(&mut rng);
+                // The midpoint of the shot's part of the spin range, as ω.
+                let (lo, hi) = sp.rolling;
+                let rolling = lo + (hi - lo) * (shot as f64 + 0.5) / f64::from(sp.repeat);
+                let aim = Aim {
+                    speed,
+                    angle,
+                    x,
+                    radius,
+                    spin: -rolling * speed / radius,
+                };
+                jobs.push((shot, aim));
             }
         }
     }
@@ -142,8 +154,8 @@ pub fn measure(
     let done = AtomicUsize::new(0);
     let shots: Vec<(Shot, splash::TableShot)> = jobs
         .par_iter()
-        .map(|&(speed, angle, shot, x, r)| {
-            let out = fire_recorded(&strip, &bed, speed, angle, x, shot, r, Approach::Straight);
+        .map(|(shot, aim)| {
+            let out = fire_recorded(&strip, &bed, aim, *shot, Approach::Straight);
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             out
         })

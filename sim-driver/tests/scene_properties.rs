@@ -258,6 +258,8 @@ const FIELDS: &[Field] = &[
     real("bed.splash.angles", "bed.splash.angles=[{}]"),
     real("bed.splash.angles", "bed.splash.angles=[10.0, {}]"),
     integer("bed.splash.repeat", "bed.splash.repeat={}"),
+    real("bed.splash.rolling", "bed.splash.rolling=({}, 1.0)"),
+    real("bed.splash.rolling", "bed.splash.rolling=(-1.0, {})"),
     integer("bed.splash.seed", "bed.splash.seed={}"),
     within(real("bed.splash.strip", "bed.splash.strip={}"), SPLASH_BED),
     within(

@@ -304,6 +304,8 @@ impl SplashFunction for KokRenno {
                     radius,
                     velocity: speed * DVec2::new(angle.cos(), angle.sin()),
                     dx: 0.0,
+                    // Kok & Renno's function has no spin.
+                    spin: 0.0,
                 }
             })
             .collect();
@@ -332,6 +334,7 @@ impl SplashFunction for KokRenno {
         let s: f64 = rng.random();
         Outcome {
             rebound,
+            rebound_spin: 0.0,
             ejecta,
             contacts: vec![Contact {
                 normal_speed: crate::normal_speed_at_impact_parameter(v, s),
@@ -366,6 +369,7 @@ mod tests {
             speed: v,
             angle_deg: 12.0,
             radius: 1.25e-4,
+            spin: 0.0,
         }
     }
 
@@ -446,6 +450,7 @@ mod tests {
                             speed: v,
                             angle_deg: a,
                             radius: 1.25e-4,
+                            spin: 0.0,
                         },
                         &mut rng,
                     );
@@ -453,7 +458,9 @@ mod tests {
                         speed: v,
                         angle_deg: a,
                         radius: 1.25e-4,
+                        spin: 0.0,
                         rebound: o.rebound,
+                        rebound_spin: o.rebound_spin,
                         ejecta: o.ejecta,
                         contacts: o.contacts,
                     });

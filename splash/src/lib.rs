@@ -4,10 +4,10 @@
 //! What a coupled saltation run needs from the bed is, per impact: whether the grain rebounds and
 //! with what velocity, which bed grains are ejected and with what velocities, and the contacts
 //! the impactor made (for charging). A *splash function* gives that as a random draw conditioned
-//! on the impact: its speed, its angle below the horizontal and the impactor's radius
+//! on the impact: its speed, its angle below the horizontal, the impactor's radius and its spin
 //! ([`Impact`] → [`Outcome`]). Everything is 2D and in the **impact frame**: `+x` is the
-//! impactor's horizontal direction of travel, `+y` up; the caller mirrors for a grain moving in
-//! −x.
+//! impactor's horizontal direction of travel, `+y` up, spins counter-clockwise positive; the
+//! caller mirrors for a grain moving in −x (which also reverses a spin).
 //!
 //! Three functions, behind one trait ([`SplashFunction`]):
 //!
@@ -16,7 +16,7 @@
 //!   and angles. Between grid points it picks a neighbouring condition at random with the
 //!   interpolation weights (so every mean is interpolated, and the correlations within a shot,
 //!   rebound against ejecta, are kept); within the condition, one of the shots nearest in impactor
-//!   size. The rebound velocity and the contacts' approach speeds are scaled by the ratio of the
+//!   size and spin. The rebound velocity, its spin and the contacts' approach speeds are scaled by the ratio of the
 //!   impact speed to the shot's, the restitution being nearly speed-independent in the
 //!   experiments (Beladjine et al. 2007); the ejecta are taken as measured, their speeds being
 //!   nearly independent of the impact speed (ibid.). A rebound scaled below the vertical speed
@@ -61,6 +61,28 @@ pub struct Impact {
     pub angle_deg: f64,
     /// Radius of the impactor (m).
     pub radius: f64,
+    /// The impactor's angular velocity ω (rad/s, counter-clockwise positive, impact frame): a
+    /// grain rolling the way it moves has ω = −|v|/r. A saltating grain arrives spinning from its
+    /// last rebound, and its spin changes the rebound (docs/validation.md section 2.6).
+    pub spin: f64,
+}
+
+impl Impact {
+    /// The spin as a fraction of rolling, `−ω r / |v|`: +1 rolling the way the grain moves
+    /// (topspin), −1 against it, 0 none. The dimensionless coordinate a table is matched in.
+    pub fn rolling_fraction(&self) -> f64 {
+        rolling_fraction(self.spin, self.radius, self.speed)
+    }
+}
+
+/// `−ω r / v`: a spin `spin` of a grain of radius `radius` moving at `speed` in +x, as a
+/// fraction of rolling (see [`Impact::rolling_fraction`]); 0 at rest.
+pub fn rolling_fraction(spin: f64, radius: f64, speed: f64) -> f64 {
+    if speed > 0.0 {
+        -spin * radius / speed
+    } else {
+        0.0
+    }
 }
 
 /// A bed grain the impact ejected.
@@ -72,6 +94,8 @@ pub struct Ejectum {
     pub velocity: DVec2,
     /// Where it leaves the surface, horizontally from the impact point (m), impact frame.
     pub dx: f64,
+    /// Angular velocity as it leaves (rad/s, counter-clockwise positive), impact frame.
+    pub spin: f64,
 }
 
 /// A contact the impactor made with a bed grain (what charging needs).
@@ -103,6 +127,9 @@ pub struct Outcome {
     /// The impactor's velocity as it leaves the surface, impact frame [m/s]; `None`: it stays in
     /// the bed (comes to rest).
     pub rebound: Option<DVec2>,
+    /// The rebounding impactor's angular velocity (rad/s, counter-clockwise positive), impact
+    /// frame (0 without rebound, or from a function that has no spin).
+    pub rebound_spin: f64,
     /// The ejected bed grains.
     pub ejecta: Vec<Ejectum>,
     /// The impactor's contacts with bed grains, in order.

@@ -10,8 +10,14 @@ use crate::{Coverage, Impact, Outcome, SplashFunction, SplashTable};
 #[derive(Clone, Debug)]
 pub struct TableResampler {
     table: SplashTable,
-    /// Per condition (speed-major), the shot indices sorted by impactor radius.
+    /// Per condition (speed-major), the shot indices in table order.
     cells: Vec<Vec<usize>>,
+    /// Per shot, where it lies in the coordinates of the match within a condition: `ln r / σ`
+    /// and the rolling fraction over its σ (the spreads over the table's shots; a coordinate
+    /// without spread, as the spin of a table fired without spin, is left out: 0).
+    coordinates: Vec<[f64; 2]>,
+    /// The scales of those coordinates, `1/σ` (0 for a coordinate without spread).
+    inverse_spread: [f64; 2],
     /// The slowest vertical rebound speed that clears the surface by a mean diameter,
     /// `√(2 g D̄)` [m/s]: the table's own criterion of a rebound.
     clearing_speed: f64,
@@ -32,6 +38,22 @@ fn bracket(g: &[f64], x: f64, f: impl Fn(f64) -> f64) -> (usize, f64, bool) {
     (k, w, false)
 }
 
+/// `1/σ` of `values` (population standard deviation), 0 when they do not spread.
+fn inverse_spread(values: impl Iterator<Item = f64> + Clone) -> f64 {
+    let n = values.clone().count() as f64;
+    if n < 2.0 {
+        return 0.0;
+    }
+    let mean = values.clone().sum::<f64>() / n;
+    let var = values.map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+    // A spread below rounding (every shot the same) is none.
+    if var.sqrt() > 1e-9 * mean.abs().max(1e-9) {
+        1.0 / var.sqrt()
+    } else {
+        0.0
+    }
+}
+
 impl TableResampler {
     /// A resampler of `table` (as [`SplashTable::from_json`] or [`SplashTable::new`] checked it),
     /// under `gravity` [m/s²].
@@ -45,18 +67,25 @@ impl TableResampler {
                 cells[a * na + b].push(k);
             }
         }
-        for c in &mut cells {
-            c.sort_by(|&i, &j| {
-                table.shots[i]
-                    .radius
-                    .total_cmp(&table.shots[j].radius)
-                    .then(i.cmp(&j))
-            });
-        }
+        let ln_r = table.shots.iter().map(|s| s.radius.ln());
+        let rolling = table
+            .shots
+            .iter()
+            .map(|s| crate::rolling_fraction(s.spin, s.radius, s.speed));
+        let inverse = [
+            inverse_spread(ln_r.clone()),
+            inverse_spread(rolling.clone()),
+        ];
+        let coordinates = ln_r
+            .zip(rolling)
+            .map(|(a, b)| [a * inverse[0], b * inverse[1]])
+            .collect();
         let clearing_speed = (2.0 * gravity * table.mean_diameter).sqrt();
         Self {
             table,
             cells,
+            coordinates,
+            inverse_spread: inverse,
             clearing_speed,
         }
     }
@@ -66,8 +95,7 @@ impl TableResampler {
         &self.table
     }
 
-    /// The shot drawn for `impact`: its index, the speed scale applied to its rebound, and the
-    /// coverage.
+    /// The shot drawn for `impact`: its index and the coverage.
     fn draw(&self, impact: &Impact, rng: &mut ChaCha8Rng) -> (usize, Coverage) {
         let t = &self.table;
         let (mut a, wa, speed_out) = bracket(&t.speeds, impact.speed, f64::ln);
@@ -87,28 +115,26 @@ impl TableResampler {
         } else {
             Coverage::Inside
         };
-        // The third of the condition's shots nearest in impactor size (at least one).
+        // The third of the condition's shots nearest in impactor size and spin (at least one),
+        // each coordinate in units of its spread over the table: a table fired with the spins a
+        // saltating grain arrives with keeps how the spin changes the rebound, and matching the
+        // size alone would average it away.
         let cell = &self.cells[a * t.angles_deg.len() + b];
         let k = cell.len().div_ceil(3).max(1);
-        let start = cell.partition_point(|&i| t.shots[i].radius < impact.radius);
-        let (mut lo, mut hi) = (start, start);
-        while hi - lo < k {
-            let take_low = if lo == 0 {
-                false
-            } else if hi == cell.len() {
-                true
-            } else {
-                let below = (impact.radius / t.shots[cell[lo - 1]].radius).ln().abs();
-                let above = (t.shots[cell[hi]].radius / impact.radius).ln().abs();
-                below <= above
-            };
-            if take_low {
-                lo -= 1;
-            } else {
-                hi += 1;
-            }
-        }
-        (cell[rng.random_range(lo..hi)], coverage)
+        let here = [
+            impact.radius.ln() * self.inverse_spread[0],
+            impact.rolling_fraction() * self.inverse_spread[1],
+        ];
+        let mut near: Vec<(f64, usize)> = cell
+            .iter()
+            .map(|&i| {
+                let c = self.coordinates[i];
+                let d = (c[0] - here[0]).powi(2) + (c[1] - here[1]).powi(2);
+                (d, i)
+            })
+            .collect();
+        near.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+        (near[rng.random_range(0..k)].1, coverage)
     }
 }
 
@@ -126,6 +152,11 @@ impl SplashFunction for TableResampler {
             .map(|v| v * scale)
             .filter(|v| v.y >= self.clearing_speed);
         Outcome {
+            rebound_spin: if rebound.is_some() {
+                shot.rebound_spin * scale
+            } else {
+                0.0
+            },
             rebound,
             // Below the slowest condition the impact has less energy than any measured one:
             // nothing is ejected (ejecta need a threshold impact energy).
@@ -163,6 +194,7 @@ mod tests {
             speed,
             angle_deg,
             radius: 1.21e-4,
+            spin: 0.0,
         }
     }
 
@@ -220,6 +252,66 @@ mod tests {
         for _ in 0..20 {
             assert_eq!(r.splash(&impact(0.3, 10.0), &mut rng).rebound, None);
             assert!(r.splash(&impact(0.4, 10.0), &mut rng).rebound.is_some());
+        }
+    }
+
+    #[test]
+    fn within_a_condition_the_draw_follows_the_impactors_spin() {
+        // One condition, six shots of one size spinning from −1 to +1 of rolling, each rebounding
+        // the higher the more it rolled the way it moved (as in the DEM bed), its rebound spin
+        // telling which it was. An impact rolling at 0.9 draws from the nearest third: the two
+        // shots at 0.6 and 1.0, with their rebound velocity and spin scaled to the impact speed;
+        // one spinning the other way from the two at −1.0 and −0.6.
+        let (v, r) = (1.0, 1.25e-4);
+        let rolling = [-1.0, -0.6, -0.2, 0.2, 0.6, 1.0];
+        let shots = rolling
+            .iter()
+            .map(|&f| crate::TableShot {
+                speed: v,
+                angle_deg: 15.0,
+                radius: r,
+                spin: -f * v / r,
+                rebound: Some(glam::DVec2::new(0.4 * v, (0.35 + 0.1 * f) * v)),
+                rebound_spin: -1000.0 * f,
+                ejecta: Vec::new(),
+                contacts: Vec::new(),
+            })
+            .collect();
+        let table = SplashTable::new(
+            Default::default(),
+            2.5e-4,
+            vec![v],
+            vec![15.0],
+            6,
+            shots,
+            0.0,
+        )
+        .unwrap();
+        let resampler = TableResampler::new(table, 9.8);
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        for (f, allowed) in [(0.9, [0.6, 1.0]), (-0.9, [-1.0, -0.6])] {
+            let speed = 1.5;
+            let mut seen = [false; 2];
+            for _ in 0..100 {
+                let o = resampler.splash(
+                    &Impact {
+                        speed,
+                        angle_deg: 15.0,
+                        radius: r,
+                        spin: -f * speed / r,
+                    },
+                    &mut rng,
+                );
+                let drawn = -o.rebound_spin / (1000.0 * speed / v);
+                let k = allowed
+                    .iter()
+                    .position(|a| (a - drawn).abs() < 1e-9)
+                    .unwrap_or_else(|| panic!("rolling {f}: drew the shot at {drawn}"));
+                seen[k] = true;
+                let want = (0.35 + 0.1 * allowed[k]) * speed;
+                assert!((o.rebound.unwrap().y - want).abs() < 1e-12);
+            }
+            assert_eq!(seen, [true, true], "both of the nearest third are drawn");
         }
     }
 

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::{Contact, Ejectum};
 
 /// The file format's version (refused if different).
-pub const FORMAT: u32 = 1;
+pub const FORMAT: u32 = 2;
 
 /// Why a table cannot be used.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -60,8 +60,13 @@ pub struct TableShot {
     pub angle_deg: f64,
     /// Impactor radius (m).
     pub radius: f64,
+    /// The impactor's angular velocity at impact (rad/s, counter-clockwise positive, impact
+    /// frame; −speed/radius is rolling the way it moves).
+    pub spin: f64,
     /// Velocity at the surface when it rebounded (impact frame) [m/s]; `None`: it stayed.
     pub rebound: Option<DVec2>,
+    /// Angular velocity when it rebounded (rad/s, impact frame; 0 when it stayed).
+    pub rebound_spin: f64,
     /// The bed grains it ejected.
     pub ejecta: Vec<Ejectum>,
     /// Its contacts with bed grains until it rebounded (or the end of the shot).
@@ -201,12 +206,15 @@ impl SplashTable {
             counts[a * self.angles_deg.len() + b] += 1;
             let finite = s.radius.is_finite()
                 && s.radius > 0.0
+                && s.spin.is_finite()
+                && s.rebound_spin.is_finite()
                 && s.rebound.is_none_or(|v| v.is_finite())
                 && s.ejecta.iter().all(|e| {
                     e.radius.is_finite()
                         && e.radius > 0.0
                         && e.velocity.is_finite()
                         && e.dx.is_finite()
+                        && e.spin.is_finite()
                 })
                 && s.contacts.iter().all(|c| {
                     c.normal_speed.is_finite()
@@ -256,7 +264,7 @@ impl SplashTable {
 }
 
 /// A small table for the crate's tests: 2 speeds × 2 angles × 3 shots, the third of each
-/// condition without rebound.
+/// condition without rebound; no spins.
 #[cfg(test)]
 pub(crate) fn tiny() -> SplashTable {
     let mut shots = Vec::new();
@@ -267,11 +275,14 @@ pub(crate) fn tiny() -> SplashTable {
                     speed: v,
                     angle_deg: a,
                     radius: 1.2e-4 + 1e-6 * k as f64,
+                    spin: 0.0,
                     rebound: (k != 2).then(|| DVec2::new(0.5 * v, 0.2 * v)),
+                    rebound_spin: 0.0,
                     ejecta: vec![Ejectum {
                         radius: 1.3e-4,
                         velocity: DVec2::new(0.05, 0.3),
                         dx: 1e-4 * v,
+                        spin: 0.0,
                     }],
                     contacts: vec![Contact {
                         normal_speed: 0.8 * v,
@@ -311,7 +322,7 @@ mod tests {
         assert_ne!(altered, text);
         let e = SplashTable::from_json(altered.as_bytes()).unwrap_err();
         assert!(matches!(e, TableError::Checksum { .. }), "{e}");
-        let other = text.replacen("\"format\": 1", "\"format\": 7", 1);
+        let other = text.replacen("\"format\": 2", "\"format\": 7", 1);
         assert_eq!(
             SplashTable::from_json(other.as_bytes()).unwrap_err(),
             TableError::Format { found: 7 }

@@ -10,6 +10,13 @@
 //! the surface and touching nothing, which is a lift-off: it starts with a fresh (neutral)
 //! surface, as in the DEM bed.
 //!
+//! Every grain carries a spin, as a DEM grain does: the impact's outcome is drawn for the spin
+//! the grain arrives with (a table matches it), and leaves the rebound and the ejecta with the
+//! spins drawn; nothing changes a spin in free flight (the DEM has no air torque either); a grain
+//! at rest has none. A saltating grain's spin is not a detail: in the DEM bed one that arrives
+//! rolling the way it moves rebounds a third higher than one spinning the other way
+//! (docs/validation.md section 2.6).
+//!
 //! One flight step: every grain in the air whose bottom would reach the surface within the step,
 //! moving with the step's held forces (gravity and the run's drag and qE, as the DEM's contact
 //! stepping holds them), is stepped here: moved to the crossing, its outcome drawn, and moved on
@@ -31,14 +38,15 @@
 //! reported as a begin with `Touched::Grain` (lower index first), which the run counts and, with
 //! `modules.airborne_charging`, charges.
 //!
-//! The collision: n the unit vector between the centres, m* the reduced mass, v_n and v_t the
-//! normal and tangential relative velocity of the grains' centres. The normal impulse is
-//! J_n = (1 + e) m* v_n, e the `dem` section's restitution; the tangential impulse stops the
-//! sliding of two spheres that start without spin, J_t = (2/7) m* |v_t| (the 2/7 of solid spheres),
-//! capped by Coulomb friction at μ J_n (Walton 1993's hard-sphere model with a tangential
-//! restitution of 0 and no rotation kept: the splash bed carries no spin, so the rotational energy
-//! a real collision would give the grains is lost from their translation). Momentum is conserved
-//! exactly in the pair; the kinetic energy never grows (a test).
+//! The collision: n the unit vector between the centres, m* the reduced mass, v_n the normal
+//! relative velocity of the centres and g_t the sliding velocity of the two surfaces at the
+//! contact point (the centres' tangential relative velocity plus ω_a R_a + ω_b R_b, the grains'
+//! spins). The normal impulse is J_n = (1 + e) m* v_n, e the `dem` section's restitution; the
+//! tangential impulse stops the sliding, J_t = (2/7) m* |g_t| (for solid spheres, I = 2/5 m R²,
+//! the 2/7 is what brings g_t to zero), capped by Coulomb friction at μ J_n (Walton 1993's
+//! hard-sphere model with a tangential restitution of 0), and changes each grain's spin by
+//! R J_t / I. Momentum is conserved
+//! exactly in the pair; the kinetic energy, translational and rotational, never grows (a test).
 //!
 //! The contacts of each impact are reported as begins with `Touched::Bed`, at the impact time, so
 //! the run charges them as it charges a DEM bed's contacts (the Hertz area from the approach
@@ -105,6 +113,8 @@ pub struct SplashBedState {
     pub positions: Vec<DVec2>,
     /// Velocities [m/s].
     pub velocities: Vec<DVec2>,
+    /// Angular velocities (rad/s, counter-clockwise positive).
+    pub spins: Vec<f64>,
     /// Radii (m).
     pub radii: Vec<f64>,
     /// Whether each slot is at rest in the bed.
@@ -169,6 +179,10 @@ pub struct SplashBed {
     setup: SplashSetup,
     positions: Vec<DVec2>,
     velocities: Vec<DVec2>,
+    /// Angular velocities (rad/s, counter-clockwise positive): a grain keeps the spin its last
+    /// impact or collision left it with (nothing changes it in free flight, as in the DEM), and
+    /// the table's outcome depends on it.
+    spins: Vec<f64>,
     radii: Vec<f64>,
     masses: Vec<f64>,
     contacts: Vec<u32>,
@@ -236,19 +250,30 @@ fn meeting_time(d: DVec2, w: DVec2, reach: f64, dt: f64) -> Option<f64> {
 }
 
 /// The impulse on grain a of a binary hard-sphere collision (module docs): `n` the unit vector
-/// from a to b, `w` = v_b − v_a, `m_eff` the reduced mass. Grain b takes the opposite.
-fn collision_impulse(n: DVec2, w: DVec2, m_eff: f64, law: MidAir) -> DVec2 {
+/// from a to b, `w` = v_b − v_a, `spin_slip` = ω_a R_a + ω_b R_b (the spins' part of a's surface
+/// velocity relative to b's at the contact, along ẑ × n), `m_eff` the reduced mass. Grain b takes
+/// the opposite; [`spin_kicks`] gives what it does to the spins.
+fn collision_impulse(n: DVec2, w: DVec2, spin_slip: f64, m_eff: f64, law: MidAir) -> DVec2 {
     let v_n = -w.dot(n);
     if v_n <= 0.0 {
         return DVec2::ZERO;
     }
     let j_n = (1.0 + law.restitution) * m_eff * v_n;
-    // Relative velocity of a with respect to b, its part along the contact plane.
-    let slide = -w - v_n * n;
+    // Velocity of a's surface relative to b's at the contact, its part along the contact plane.
+    let tangent = DVec2::new(-n.y, n.x);
+    let slide = -w - v_n * n + spin_slip * tangent;
     let v_t = slide.length();
     let j_t = (2.0 / 7.0 * m_eff * v_t).min(law.friction * j_n);
     let t = if v_t > 0.0 { slide / v_t } else { DVec2::ZERO };
     -j_n * n - j_t * t
+}
+
+/// The spin changes (rad/s) of grains a and b (radius, mass) from the impulse `j` on a at their
+/// contact, `n` the unit vector from a to b: the torque of `j` at R_a n on a, and of −`j` at
+/// −R_b n on b, both R (j · ẑ × n), over the solid sphere's I = 2/5 m R².
+fn spin_kicks(n: DVec2, j: DVec2, (ra, ma): (f64, f64), (rb, mb): (f64, f64)) -> (f64, f64) {
+    let j_t = j.dot(DVec2::new(-n.y, n.x));
+    (j_t / (0.4 * ma * ra), j_t / (0.4 * mb * rb))
 }
 
 impl SplashBed {
@@ -258,6 +283,7 @@ impl SplashBed {
             setup,
             positions: Vec::new(),
             velocities: Vec::new(),
+            spins: Vec::new(),
             radii: Vec::new(),
             masses: Vec::new(),
             contacts: Vec::new(),
@@ -281,7 +307,11 @@ impl SplashBed {
             .into());
         }
         let n = state.positions.len();
-        if state.velocities.len() != n || state.radii.len() != n || state.resting.len() != n {
+        if state.velocities.len() != n
+            || state.spins.len() != n
+            || state.radii.len() != n
+            || state.resting.len() != n
+        {
             return Err(CheckpointError::Inconsistent(
                 "the checkpoint's splash bed is inconsistent".into(),
             )
@@ -295,6 +325,7 @@ impl SplashBed {
         Ok(Self {
             positions: state.positions,
             velocities: state.velocities,
+            spins: state.spins,
             masses,
             radii: state.radii,
             contacts: vec![0; n],
@@ -317,6 +348,7 @@ impl SplashBed {
     fn push(&mut self, position: DVec2, radius: f64, velocity: DVec2) -> usize {
         self.positions.push(position);
         self.velocities.push(velocity);
+        self.spins.push(0.0);
         self.radii.push(radius);
         self.masses.push(sphere_mass(radius, self.setup.density));
         self.contacts.push(0);
@@ -326,23 +358,22 @@ impl SplashBed {
     }
 
     /// Puts an ejected grain in the air: in a resting slot if there is one, else a new one.
-    fn eject(&mut self, position: DVec2, radius: f64, velocity: DVec2) {
+    fn eject(&mut self, position: DVec2, radius: f64, velocity: DVec2, spin: f64) {
         let slot = (0..self.len()).find(|&i| self.resting[i] && !self.stepped[i]);
-        match slot {
+        let i = match slot {
             Some(i) => {
                 self.positions[i] = position;
                 self.velocities[i] = velocity;
                 self.radii[i] = radius;
                 self.masses[i] = sphere_mass(radius, self.setup.density);
                 self.resting[i] = false;
-                // Not moved again this step (it starts at the end of it), not free.
-                self.stepped[i] = true;
+                i
             }
-            None => {
-                let i = self.push(position, radius, velocity);
-                self.stepped[i] = true;
-            }
-        }
+            None => self.push(position, radius, velocity),
+        };
+        self.spins[i] = spin;
+        // Not moved again this step (it starts at the end of it), not free.
+        self.stepped[i] = true;
     }
 
     fn wrap(&self, x: DVec2) -> DVec2 {
@@ -442,6 +473,8 @@ impl SplashBed {
             let direction = if v.x < 0.0 { -1.0 } else { 1.0 };
             let speed = v.length();
             let angle_deg = (-v.y).atan2(v.x.abs()).to_degrees().clamp(1e-6, 90.0);
+            // Mirroring x reverses a rotation: the spin in the impact frame.
+            let spin = direction * self.spins[i];
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ SPLASH_STREAM);
             rng.set_stream(self.impacts);
             self.impacts += 1;
@@ -450,6 +483,7 @@ impl SplashBed {
                     speed,
                     angle_deg,
                     radius: r,
+                    spin,
                 },
                 &mut rng,
             );
@@ -473,13 +507,14 @@ impl SplashBed {
                 let ve = mirror(e.velocity);
                 impulse += sphere_mass(e.radius, self.setup.density) * ve;
                 let p = self.wrap(p);
-                self.eject(p, e.radius, ve);
+                self.eject(p, e.radius, ve, direction * e.spin);
             }
             match outcome.rebound {
                 Some(u) if u.y > 0.0 => {
                     let u = mirror(u);
                     impulse += m * (u - v);
                     v = u;
+                    self.spins[i] = direction * outcome.rebound_spin;
                     // Bottom just above the surface, so that it is seen as in the air.
                     x.y = surface + r * (1.0 + 1e-9);
                 }
@@ -508,6 +543,7 @@ impl SplashBed {
     fn rest(&mut self, i: usize, x: DVec2) {
         self.positions[i] = self.wrap(DVec2::new(x.x, self.setup.surface - self.radii[i]));
         self.velocities[i] = DVec2::ZERO;
+        self.spins[i] = 0.0;
         self.resting[i] = true;
         self.events.rests.push(i);
     }
@@ -592,7 +628,11 @@ impl BedModel for SplashBed {
                     m_eff,
                     time: self.time + m.t,
                 });
-                let j = collision_impulse(normal, w, m_eff, law);
+                let spin_slip = self.spins[m.a] * ra + self.spins[m.b] * rb;
+                let j = collision_impulse(normal, w, spin_slip, m_eff, law);
+                let (dwa, dwb) = spin_kicks(normal, j, (ra, ma), (rb, mb));
+                self.spins[m.a] += dwa;
+                self.spins[m.b] += dwb;
                 self.stepped[m.a] = true;
                 self.stepped[m.b] = true;
                 let left = dt1 - m.t;
@@ -655,6 +695,7 @@ impl BedModel for SplashBed {
             function: self.setup.identity.clone(),
             positions: self.positions.clone(),
             velocities: self.velocities.clone(),
+            spins: self.spins.clone(),
             radii: self.radii.clone(),
             resting: self.resting.clone(),
             impacts: self.impacts,

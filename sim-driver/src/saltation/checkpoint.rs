@@ -17,8 +17,9 @@ use crate::{CheckpointError, CheckpointProblem, Error, Result};
 pub const MAGIC: &[u8; 12] = b"AEOLIANCKPT\n";
 /// Version of the payload layout; files of another version are refused (4: the bed model's state
 /// may be a splash bed's, and the DEM's contacts carry rolling springs; 5: the profiles hold q/m
-/// per size class and bin).
-pub const FORMAT: u32 = 6;
+/// per size class and bin; 6: the grains waiting out `bed.rest_time`; 7: a splash bed's grains
+/// carry their spins).
+pub const FORMAT: u32 = 7;
 const HEADER: usize = MAGIC.len() + 4 + 8 + 4;
 
 /// Writes `value` to `path` as a checkpoint, atomically.

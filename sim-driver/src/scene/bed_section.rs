@@ -10,6 +10,7 @@
 //!         speeds: [0.1, 0.25, 0.5, 1.0, 1.5, 2.2, 3.2, 4.6],   // the table's grid [m/s]
 //!         angles: [5.0, 10.0, 20.0, 35.0, 60.0, 90.0],    // [degrees below the horizontal]
 //!         repeat: 10,             // shots per (speed, angle)
+//!         rolling: (-1.0, 1.0),   // the impactors' spins, as fractions of rolling (−ω r/v)
 //!         strip: 0.02,            // length of the bed the table's shots hit (m)
 //!         seed: 1,                // of the table's bed and shots (not the run's seed)
 //!         midair_collisions: true, // airborne grains collide with each other (hard spheres)
@@ -65,6 +66,13 @@ pub struct SplashConfig {
     pub angles: Vec<f64>,
     /// Shots per (speed, angle).
     pub repeat: u32,
+    /// The range of the impactors' spins, as fractions of rolling `−ω r / v` (+1: rolling the
+    /// way it moves, −1 against): the `repeat` shots of a condition spin at the midpoints of
+    /// `repeat` equal parts of it, and the resampler matches an impact's spin. A saltating grain
+    /// arrives spinning from its last rebound (in a DEM run, 5–95 % of the impacts faster than
+    /// 0.5 m/s at −0.76 to +0.94 of rolling), and its spin changes how high it rebounds
+    /// (docs/validation.md section 2.6); `(0.0, 0.0)` fires every shot without spin.
+    pub rolling: (f64, f64),
     /// Length of the strip of bed the shots hit (m) (the scene's bed depth and packing; periodic).
     pub strip: f64,
     /// Seed of the table's bed and shots. Not the run's `seed`: the table is part of the model,
@@ -90,6 +98,7 @@ impl Default for SplashConfig {
             // Saltating grains land at 10–15°, ejecta and slow grains steeper.
             angles: vec![5.0, 10.0, 20.0, 35.0, 60.0, 90.0],
             repeat: 10,
+            rolling: (-1.0, 1.0),
             strip: 0.02,
             seed: 1,
             midair_collisions: true,
@@ -136,6 +145,10 @@ const MAX_REST_TIME: f64 = 1.0;
 /// Most shots per condition, and most conditions, of a splash table.
 const MAX_REPEAT: u32 = 10_000;
 const MAX_CONDITIONS: usize = 10_000;
+/// The fastest impactor spin a table fires, as a fraction of rolling: twice rolling is beyond
+/// what a rebound leaves a grain with.
+pub const MAX_ROLLING: f64 = 2.0;
+
 /// The longest strip a table is measured on (m): each shot copies the bed.
 const MAX_STRIP: f64 = 1.0;
 
@@ -206,6 +219,22 @@ impl BedConfig {
                 "bed.splash.repeat",
                 s.repeat,
                 format!("shots per condition must be 1 to {MAX_REPEAT}"),
+            ));
+        }
+        let (lo, hi) = s.rolling;
+        if !(lo.is_finite()
+            && hi.is_finite()
+            && lo <= hi
+            && lo >= -MAX_ROLLING
+            && hi <= MAX_ROLLING)
+        {
+            return Err(SceneError::invalid(
+                "bed.splash.rolling",
+                format!("({lo}, {hi})"),
+                format!(
+                    "the impactors' spins are a range (low, high) of fractions of rolling with \
+                     -{MAX_ROLLING} <= low <= high <= {MAX_ROLLING}"
+                ),
             ));
         }
         // The strip must hold a splash: an ejecta crater spans about ten diameters. Checked for

@@ -137,18 +137,46 @@ fn collisions_conserve_momentum_and_never_make_energy() {
         let angle = rng.random_range(0.0..std::f64::consts::TAU);
         let n = DVec2::new(angle.cos(), angle.sin());
         let w = DVec2::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0));
-        let (ma, mb) = (rng.random_range(1e-9..1e-7), rng.random_range(1e-9..1e-7));
+        let (ra, rb) = (rng.random_range(5e-5..3e-4), rng.random_range(5e-5..3e-4));
+        let (ma, mb) = (sphere_mass(ra, 2650.0), sphere_mass(rb, 2650.0));
+        // Spins up to twice rolling at 5 m/s.
+        let (wa, wb) = (
+            rng.random_range(-1e4..1e4) * 1e-4 / ra,
+            rng.random_range(-1e4..1e4) * 1e-4 / rb,
+        );
         let m_eff = ma * mb / (ma + mb);
         let (va, vb) = (DVec2::ZERO, w);
-        let j = collision_impulse(n, w, m_eff, law);
+        let j = collision_impulse(n, w, wa * ra + wb * rb, m_eff, law);
         let (ua, ub) = (va + j / ma, vb - j / mb);
-        let before = 0.5 * (ma * va.length_squared() + mb * vb.length_squared());
-        let after = 0.5 * (ma * ua.length_squared() + mb * ub.length_squared());
+        let (dwa, dwb) = spin_kicks(n, j, (ra, ma), (rb, mb));
+        let (wa1, wb1) = (wa + dwa, wb + dwb);
+        let rot = |m: f64, r: f64, w: f64| 0.5 * 0.4 * m * r * r * w * w;
+        let before = 0.5 * (ma * va.length_squared() + mb * vb.length_squared())
+            + rot(ma, ra, wa)
+            + rot(mb, rb, wb);
+        let after = 0.5 * (ma * ua.length_squared() + mb * ub.length_squared())
+            + rot(ma, ra, wa1)
+            + rot(mb, rb, wb1);
         assert!(
             after <= before * (1.0 + 1e-12),
             "case {case}: {before} -> {after}"
         );
         assert!((ma * ua + mb * ub - (ma * va + mb * vb)).length() <= 1e-12 * mb * w.length());
+        // Angular momentum about the contact point is conserved: each grain's spin plus its
+        // centre's moment about it.
+        let (xa, xb, c) = (DVec2::ZERO, (ra + rb) * n, ra * n);
+        let cross = |a: DVec2, b: DVec2| a.x * b.y - a.y * b.x;
+        let l = |wa: f64, wb: f64, ua: DVec2, ub: DVec2| {
+            0.4 * ma * ra * ra * wa
+                + 0.4 * mb * rb * rb * wb
+                + ma * cross(xa - c, ua)
+                + mb * cross(xb - c, ub)
+        };
+        let (l0, l1) = (l(wa, wb, va, vb), l(wa1, wb1, ua, ub));
+        assert!(
+            (l1 - l0).abs() <= 1e-9 * (ma * 5.0 * ra).max(l0.abs()),
+            "case {case}: {l0} -> {l1}"
+        );
         if w.dot(n) >= 0.0 {
             assert_eq!(j, DVec2::ZERO, "receding grains do not collide");
         } else {
@@ -160,6 +188,43 @@ fn collisions_conserve_momentum_and_never_make_energy() {
             );
         }
     }
+}
+
+#[test]
+fn a_collision_with_enough_friction_stops_the_surfaces_sliding_whatever_the_spins() {
+    // Two equal grains, a moving up past b with b spinning: with μ large the tangential impulse
+    // is the sticking one, and the two surfaces leave the contact with the same velocity.
+    let law = MidAir {
+        restitution: 0.9,
+        friction: 10.0,
+    };
+    let r = 1.25e-4;
+    let m = sphere_mass(r, 2650.0);
+    let n = DVec2::new(1.0, 0.0);
+    let t = DVec2::new(-n.y, n.x);
+    for (wa, wb) in [(0.0, 0.0), (3000.0, 0.0), (0.0, -8000.0), (-5000.0, 4000.0)] {
+        let (va, vb) = (DVec2::new(1.0, 0.5), DVec2::new(-0.5, -0.2));
+        let j = collision_impulse(n, vb - va, wa * r + wb * r, 0.5 * m, law);
+        let (ua, ub) = (va + j / m, vb - j / m);
+        let (dwa, dwb) = spin_kicks(n, j, (r, m), (r, m));
+        // Surface velocities at the contact point: a's at +r n, b's at −r n.
+        let sa = ua + (wa + dwa) * r * t;
+        let sb = ub - (wb + dwb) * r * t;
+        let slide = (sa - sb).dot(t);
+        assert!(slide.abs() < 1e-12, "spins {wa}, {wb}: slide {slide}");
+    }
+    // Without friction the spins are untouched.
+    let j = collision_impulse(
+        n,
+        DVec2::new(-1.0, 0.3),
+        0.2,
+        0.5 * m,
+        MidAir {
+            restitution: 0.9,
+            friction: 0.0,
+        },
+    );
+    assert_eq!(spin_kicks(n, j, (r, m), (r, m)), (0.0, 0.0));
 }
 
 #[test]
@@ -211,4 +276,84 @@ fn the_crossing_is_the_first_downward_one_within_the_step() {
     assert_eq!(crossing(-1e-9, 1.0, g, 0.0, 1e-4), None);
     // No gravity, moving up: never.
     assert_eq!(crossing(h, 1.0, 0.0, 0.0, 1.0), None);
+}
+
+/// A splash function that records the spin of each impact it is given and returns a rebound
+/// and one ejectum with fixed spins (impact frame).
+struct SpinProbe {
+    seen: std::sync::Mutex<Vec<f64>>,
+}
+
+impl SplashFunction for SpinProbe {
+    fn splash(&self, impact: &Impact, _rng: &mut ChaCha8Rng) -> splash::Outcome {
+        self.seen.lock().unwrap().push(impact.spin);
+        splash::Outcome {
+            rebound: Some(DVec2::new(0.3, 0.5)),
+            rebound_spin: 500.0,
+            ejecta: vec![splash::Ejectum {
+                radius: 1.25e-4,
+                velocity: DVec2::new(0.1, 0.3),
+                dx: 3e-4,
+                spin: -200.0,
+            }],
+            contacts: Vec::new(),
+            coverage: Coverage::Inside,
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        "spin-probe"
+    }
+}
+
+#[test]
+fn a_grain_carries_its_spin_into_the_impact_and_out_of_it_mirrored_for_either_direction() {
+    let probe = Arc::new(SpinProbe {
+        seen: std::sync::Mutex::new(Vec::new()),
+    });
+    let mut bed = SplashBed::new(SplashSetup {
+        function: probe.clone(),
+        identity: "probe".into(),
+        surface: 0.0,
+        length: 0.05,
+        density: 2650.0,
+        gravity: DVec2::ZERO,
+        seed: 1,
+        bed_radii: vec![1.25e-4],
+        midair: None,
+    });
+    let r = 1.25e-4;
+    // Two grains just above the surface coming down, one moving +x and one −x, both spinning
+    // counter-clockwise at 1000 rad/s: for the −x grain that is, mirrored, −1000 (it rolls the
+    // way it moves, as the +x grain spinning clockwise would).
+    let a = bed
+        .add_grain(DVec2::new(0.01, r + 1e-5), r, DVec2::new(1.0, -0.5))
+        .unwrap();
+    let b = bed
+        .add_grain(DVec2::new(0.03, r + 1e-5), r, DVec2::new(-1.0, -0.5))
+        .unwrap();
+    bed.spins[a] = 1000.0;
+    bed.spins[b] = 1000.0;
+    bed.advance(1e-4, &[DVec2::ZERO; 2], Stepping::MultiRate)
+        .unwrap();
+    assert_eq!(*probe.seen.lock().unwrap(), vec![1000.0, -1000.0]);
+    // The rebound's spin, mirrored back; the ejecta's too (pushed after the two grains).
+    assert_eq!((bed.spins[a], bed.spins[b]), (500.0, -500.0));
+    assert_eq!(bed.len(), 4);
+    assert_eq!((bed.spins[2], bed.spins[3]), (-200.0, 200.0));
+    // Saved and restored with the state.
+    let BedState::Splash(state) = bed.state() else {
+        panic!("a splash bed saves a splash state")
+    };
+    assert_eq!(state.spins, vec![500.0, -500.0, -200.0, 200.0]);
+    let setup = bed.setup.clone();
+    let restored = SplashBed::from_state(setup.clone(), state.clone()).unwrap();
+    assert_eq!(restored.spins, bed.spins);
+    // A state whose spins do not match its grains is refused.
+    let mut broken = state;
+    broken.spins.pop();
+    assert!(SplashBed::from_state(setup, broken).is_err());
+    // A grain put to rest has no spin.
+    bed.rest(a, bed.positions[a]);
+    assert_eq!(bed.spins[a], 0.0);
 }
