@@ -13,6 +13,7 @@
 //!     contact_area: Hertz,                   // or Overlap
 //!     donor_sign: Negative,                  // or Positive
 //!     leakage: None,                         // or SurfaceConduction(tau_ref: 1000.0, rh_ref: 30.0, rh_per_decade: 15.0)
+//!     min_approach_speed: 0.0,               // (m/s) contacts slower than this do not charge
 //! ),
 //! ```
 
@@ -84,6 +85,12 @@ pub struct ChargingConfig {
     /// `SurfaceConduction(...)`, written without `Some` as the driver reads RON with
     /// `IMPLICIT_SOME`).
     pub leakage: Option<LeakageConfig>,
+    /// The slowest normal approach speed of a contact that charges (m/s), ≥ 0 (default `0.0`:
+    /// every contact charges, as DESIGN section 5 has it). An experiment's knob: in a DEM bed
+    /// most charging contacts are the slow touches of grains jostled in the top layer (96 % are
+    /// slower than 2 cm/s; docs/validation.md section 2.6), and whether such a touch is a
+    /// charging collision is open; a threshold shows how much of the charge they carry.
+    pub min_approach_speed: f64,
 }
 
 impl Default for ChargingConfig {
@@ -102,6 +109,7 @@ impl Default for ChargingConfig {
             contact_area: ContactAreaConfig::Hertz,
             donor_sign: DonorSign::Negative,
             leakage: None,
+            min_approach_speed: 0.0,
         }
     }
 }

@@ -54,6 +54,9 @@ pub const BET_C_RANGE: (f64, f64) = (1e-6, 1e6);
 /// contact charges are ~10¹⁴ e/m², five orders below.
 pub const MAX_TRAPPED_ELECTRON_DENSITY: f64 = 1e19;
 
+/// The largest `min_approach_speed` (m/s): saltation impacts stay under 10 m/s.
+const MAX_MIN_APPROACH_SPEED: f64 = 10.0;
+
 fn in_range(
     field: &str,
     v: f64,
@@ -238,6 +241,7 @@ pub struct ChargingParams {
     model: ChargingModelConfig,
     leakage_config: Option<LeakageConfig>,
     leakage: Leakage,
+    min_approach_speed: f64,
 }
 
 fn positive(field: &str, v: f64, what: &str) -> Result<(), ChargingError> {
@@ -272,6 +276,13 @@ impl ChargingParams {
                 "the decay of the reverse transfer probability must be in [0, 1] (α δⁿ stays a probability)",
             ));
         }
+        in_range(
+            "min_approach_speed",
+            c.min_approach_speed,
+            (0.0, MAX_MIN_APPROACH_SPEED),
+            "the slowest approach speed that charges (m/s)",
+            "from 0 (every contact charges) to the fastest impacts of saltation",
+        )?;
         positive("rho0", c.rho0, "the donor charge density (C/m²)")?;
         positive("site_area", c.site_area, "the site area (m²)")?;
         positive("carrier_mass", c.carrier_mass, "the carrier mass (kg)")?;
@@ -426,6 +437,7 @@ impl ChargingParams {
             model,
             leakage_config: c.leakage.clone(),
             leakage,
+            min_approach_speed: c.min_approach_speed,
         })
     }
 
@@ -526,6 +538,14 @@ impl ChargingParams {
     /// E* of the grains (Pa), used by Hertz.
     pub fn effective_modulus(&self) -> f64 {
         self.e_star
+    }
+    /// The slowest normal approach speed of a contact that charges (m/s); 0: every contact.
+    pub fn min_approach_speed(&self) -> f64 {
+        self.min_approach_speed
+    }
+    /// Whether a contact approaching at `normal_speed` (m/s) charges.
+    pub fn charges_at(&self, normal_speed: f64) -> bool {
+        normal_speed >= self.min_approach_speed
     }
     /// The contact-area rule.
     pub fn contact(&self) -> &ContactAreaParams {

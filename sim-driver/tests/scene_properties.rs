@@ -146,6 +146,10 @@ const FIELDS: &[Field] = &[
     // charging
     real("charging.alpha", "charging.alpha={}"),
     real("charging.alpha_decay", "charging.alpha_decay={}"),
+    real(
+        "charging.min_approach_speed",
+        "charging.min_approach_speed={}",
+    ),
     real("charging.rho0", "charging.rho0={}"),
     real("charging.site_area", "charging.site_area={}"),
     real("charging.carrier_mass", "charging.carrier_mass={}"),

@@ -33,10 +33,17 @@ pub enum Ended {
     Paused,
 }
 
-/// Called after every output interval.
+/// Called after every output interval (and, if it asks, after every flight step).
 pub trait Observer {
     /// The interval that just ended, with its measurements; the simulation as it is at its end.
     fn interval(&mut self, sim: &Simulation, output: Output) -> Result<Control>;
+
+    /// After every flight step, the simulation as it is then (default: nothing). For a study that
+    /// follows the grains step by step (`studies/examples/hop_origins.rs`); an error stops the
+    /// run.
+    fn step(&mut self, _sim: &Simulation) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// Steps a simulation interval by interval to `run.t_max`.
@@ -77,8 +84,18 @@ impl Executor {
     /// One output interval: its flight steps, its measurements, and the invariants of DESIGN
     /// section 11 checked at its end.
     pub fn interval(&self, sim: &mut Simulation) -> Result<Output> {
+        self.interval_stepped(sim, &mut |_| Ok(()))
+    }
+
+    /// [`Executor::interval`], calling `after_step` after each flight step.
+    fn interval_stepped(
+        &self,
+        sim: &mut Simulation,
+        after_step: &mut dyn FnMut(&Simulation) -> Result<()>,
+    ) -> Result<Output> {
         for _ in 0..self.steps_per_output {
             sim.step()?;
+            after_step(sim)?;
         }
         let o = sim.output()?;
         sim.check_invariants()?;
@@ -92,7 +109,7 @@ impl Executor {
         observer: &mut dyn Observer,
     ) -> Result<Ended> {
         while sim.time() < self.t_max - self.eps {
-            let o = self.interval(sim)?;
+            let o = self.interval_stepped(sim, &mut |s| observer.step(s))?;
             match observer.interval(sim, o)? {
                 Control::Continue => {}
                 Control::Finish => return Ok(Ended::Finished),

@@ -516,7 +516,10 @@ impl Simulation {
                         (false, true) => (j, Some((i, j))),
                         (true, true) => {
                             self.counters.airborne_collisions += 1;
-                            if charging_on && self.params.modules.airborne_charging {
+                            if charging_on
+                                && self.params.modules.airborne_charging
+                                && self.params.charging.charges_at(impact.normal_speed)
+                            {
                                 let col = charging::Collision {
                                     normal_speed: impact.normal_speed,
                                     r_eff: impact.r_eff,
@@ -540,7 +543,8 @@ impl Simulation {
                     Touched::Bed | Touched::Floor => continue,
                 };
                 self.counters.bed_impacts += 1;
-                if !charging_on {
+                // Below `charging.min_approach_speed` a touch is not a charging collision.
+                if !charging_on || !self.params.charging.charges_at(impact.normal_speed) {
                     continue;
                 }
                 let hit = charging::Impact {
