@@ -4,7 +4,8 @@ splash table.
 
 Left: the rebound's vertical speed over the impact speed against the impactor's spin (as a
 fraction of rolling, -omega r / v; +1 rolling the way it moves), impacts faster than 0.5 m/s at
-10-30 degrees: the DEM bed's coupled run, and the table's shots. Right: hops per second and metre
+10-30 degrees: each coupled run that has spins (the DEM bed's, the spin-matched splash bed's),
+and the table's shots. Right: hops per second and metre
 of bed whose apex (the grain's bottom above the surface) exceeds a height, for each set of runs.
 Printed: the same numbers, and the rebound statistics by impact speed.
 
@@ -73,7 +74,8 @@ def main():
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
     sets = [("DEM bed", a.dem)] + [tuple(s.split("=", 1)) for s in a.splash]
-    for label, pattern in sets:
+    for k, (label, pattern) in enumerate(sets):
+        color = f"C{k}"  # one colour per set of runs, in both panels
         hops, runs = rows(pattern, "hops")
         impacts, _ = rows(pattern, "impacts")
         ex = exceedance(hops, runs, seconds, a.length)
@@ -89,20 +91,21 @@ def main():
                     f"vy/v mean {statistics.mean(rb):.3f} ± {statistics.stdev(rb) / len(rb) ** 0.5:.3f}, "
                     f"90 % {q[int(0.9 * len(q))]:.2f}, 97 % {q[int(0.97 * len(q))]:.2f}"
                 )
-        right.semilogy(HEIGHTS_CM, ex, "o-", label=f"{label} ({runs} runs)")
-        if label == "DEM bed":
-            # A splash bed's impacts carry no spin column worth plotting (the example reads the
-            # DEM's spins only).
-            pts = [
-                (r["topspin"], r["vout_y"] / r["speed"])
-                for r in impacts
-                if "topspin" in r and r["speed"] > 0.5 and 10 <= r["angle_deg"] < 30 and r["rebound"] == 1
-            ]
-            if pts:
-                s = by_spin(pts)
-                left.errorbar([c for c, *_ in s], [m for _, m, *_ in s], yerr=[2 * e for *_, e, _ in s],
-                              fmt="o-", capsize=3, label="DEM bed, coupled run (impacts)")
-                print("  vy/v by rolling fraction: " + ", ".join(f"{c:+.2f}: {m:.3f} ± {e:.3f} ({n})" for c, m, e, n in s))
+        right.semilogy(HEIGHTS_CM, ex, "o-", color=color, label=f"{label} ({runs} runs)")
+        # The coupled run's impacts by the impactor's spin (a run without spins has none to show).
+        pts = [
+            (r["topspin"], r["vout_y"] / r["speed"])
+            for r in impacts
+            if "topspin" in r and r["speed"] > 0.5 and 10 <= r["angle_deg"] < 30 and r["rebound"] == 1
+        ]
+        if any(f != 0.0 for f, _ in pts):
+            sb = by_spin(pts)
+            left.errorbar([c for c, *_ in sb], [m for _, m, *_ in sb], yerr=[2 * e for *_, e, _ in sb],
+                          fmt="o-", capsize=3, color=color, label=f"{label}, coupled run (impacts)")
+            print("  vy/v by rolling fraction: " + ", ".join(f"{c:+.2f}: {m:.3f} ± {e:.3f} ({n})" for c, m, e, n in sb))
+            spins = sorted(r["topspin"] for r in impacts if "topspin" in r and r["speed"] > 0.5)
+            print("  impactor spin (rolling fraction), impacts > 0.5 m/s, 5/25/50/75/95 %: "
+                  + ", ".join(f"{spins[int(q * (len(spins) - 1))]:+.2f}" for q in (0.05, 0.25, 0.5, 0.75, 0.95)))
     if a.table:
         t = json.load(open(a.table))
         pts = [
@@ -112,7 +115,7 @@ def main():
         ]
         s = by_spin(pts)
         left.errorbar([c + 0.03 for c, *_ in s], [m for _, m, *_ in s], yerr=[2 * e for *_, e, _ in s],
-                      fmt="s--", capsize=3, label="splash table (shots into a quiet bed)")
+                      fmt="s--", capsize=3, color="0.3", label="splash table (shots into a quiet bed)")
         print("table: vy/v by rolling fraction: " + ", ".join(f"{c:+.2f}: {m:.3f} ± {e:.3f} ({n})" for c, m, e, n in s))
     left.set_xlabel("impactor spin, fraction of rolling  −ω r / v")
     left.set_ylabel("rebound v_y / impact speed")

@@ -23,8 +23,7 @@
 //! - `ejectum`: it had not been airborne for [`WINDOW`] (a bed grain lifted off).
 //!
 //! An **impact** is a hop of at least D̄ apex that ends at the bed; it is written with its speed,
-//! angle, the grain's radius, its spin as a fraction of rolling (`topspin`, DEM bed only: the
-//! splash bed's spins are not exposed) and its charge, and with the first hop of the same grain
+//! angle, the grain's radius, its spin as a fraction of rolling (`topspin`) and its charge, and with the first hop of the same grain
 //! within [`WINDOW`] whose apex clears D̄ (the table's rebound criterion): its launch velocity
 //! carried ballistically to the surface height as the table records it, its charge then and the
 //! charging contacts in between. Hops and impacts from `--from` on are written to
@@ -107,7 +106,7 @@ struct ImpactRow {
     angle_deg: f64,
     radius: f64,
     /// The impactor's spin as the fraction of rolling it had, ω r / |v| signed so that rolling in
-    /// the direction it moves is positive (topspin) (0 for a splash bed, which has no spin).
+    /// the direction it moves is positive (topspin).
     topspin: f64,
     /// Charge at the impact (C).
     q_in: f64,
@@ -124,7 +123,7 @@ struct Before {
     positions: Vec<DVec2>,
     velocities: Vec<DVec2>,
     charges: Vec<f64>,
-    /// A DEM bed's spins (empty for a splash bed).
+    /// Angular velocities (rad/s).
     spins: Vec<f64>,
 }
 
@@ -136,9 +135,7 @@ impl Before {
             positions: sim.bed().positions().to_vec(),
             velocities: sim.bed().velocities().to_vec(),
             charges: sim.charges().collect(),
-            spins: sim
-                .dem_world()
-                .map_or_else(Vec::new, |w| w.angular_velocities().to_vec()),
+            spins: sim.bed().spins().to_vec(),
         }
     }
 }

@@ -120,6 +120,10 @@ impl BedModel for DemBed {
         self.world.masses()
     }
 
+    fn spins(&self) -> &[f64] {
+        self.world.angular_velocities()
+    }
+
     fn contact_counts(&self) -> &[u32] {
         self.world.contact_counts()
     }

@@ -138,6 +138,9 @@ pub trait BedModel: Send {
     fn radii(&self) -> &[f64];
     /// Masses (kg) (a 2D grain stands for a sphere).
     fn masses(&self) -> &[f64];
+    /// Angular velocities (rad/s, counter-clockwise positive): a DEM grain's, or the spin a
+    /// splash bed carries from one impact to the next.
+    fn spins(&self) -> &[f64];
     /// Contacts each grain had at the end of the last step (0: it touches nothing).
     fn contact_counts(&self) -> &[u32];
     /// Whether grain `i` is at rest and not integrated (it moves only when something wakes it).

@@ -570,6 +570,10 @@ impl BedModel for SplashBed {
         &self.masses
     }
 
+    fn spins(&self) -> &[f64] {
+        &self.spins
+    }
+
     fn contact_counts(&self) -> &[u32] {
         &self.contacts
     }
