@@ -539,11 +539,8 @@ impl ChargingParams {
     pub fn effective_modulus(&self) -> f64 {
         self.e_star
     }
-    /// The slowest normal approach speed of a contact that charges (m/s); 0: every contact.
-    pub fn min_approach_speed(&self) -> f64 {
-        self.min_approach_speed
-    }
-    /// Whether a contact approaching at `normal_speed` (m/s) charges.
+    /// Whether a contact approaching at `normal_speed` (m/s) charges (`min_approach_speed`; 0:
+    /// every contact).
     pub fn charges_at(&self, normal_speed: f64) -> bool {
         normal_speed >= self.min_approach_speed
     }

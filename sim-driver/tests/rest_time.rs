@@ -10,28 +10,12 @@
 //! quiescence clock runs on). Tolerance: the driver looks once per flight step (1e-4 s), and the
 //! report comes at the end of the step in which the clock passed the sleeping time.
 
-use sim_driver::saltation::Simulation;
-use sim_driver::scene::SceneSource;
+mod common;
 
 /// The time of the first neutralization, and the DEM's quiescence time.
 fn first_rest(set: &[&str]) -> (f64, f64) {
-    let mut all = vec![
-        "domain.length=0.01",
-        "init.injected=100",
-        "init.speed_min=0.3",
-        "init.speed_max=0.3",
-        "modules.wind=false",
-        "modules.electric_force=false",
-    ];
-    all.extend_from_slice(set);
-    let p = SceneSource {
-        set: all.iter().map(|s| s.to_string()).collect(),
-        ..SceneSource::default()
-    }
-    .params()
-    .unwrap();
-    let bed = sim_driver::bed::build(&p, &mut |_| {}).unwrap();
-    let mut sim = Simulation::new(&p, &bed).unwrap();
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let (p, mut sim) = common::one_grain_dropped(&set);
     // The grain lands within 40 ms and bounces out its energy in well under a second.
     for _ in 0..10_000 {
         sim.step().unwrap();

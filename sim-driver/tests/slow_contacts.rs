@@ -5,28 +5,12 @@
 //! touch charges; at 5 cm/s only the faster ones; at 10 m/s none. The motion, and so the count
 //! of impacts, is the same bit for bit in all three.
 
-use sim_driver::saltation::Simulation;
-use sim_driver::scene::SceneSource;
+mod common;
 
 /// Bed impacts, charge from impacts (C), and the slowest charged approach speed (m/s) of 0.3 s.
 fn drop_with(threshold: f64) -> (u64, f64, f64) {
-    let set = [
-        "domain.length=0.01".to_string(),
-        "init.injected=100".into(),
-        "init.speed_min=0.3".into(),
-        "init.speed_max=0.3".into(),
-        "modules.wind=false".into(),
-        "modules.electric_force=false".into(),
-        format!("charging.min_approach_speed={threshold:?}"),
-    ];
-    let p = SceneSource {
-        set: set.to_vec(),
-        ..SceneSource::default()
-    }
-    .params()
-    .unwrap();
-    let bed = sim_driver::bed::build(&p, &mut |_| {}).unwrap();
-    let mut sim = Simulation::new(&p, &bed).unwrap();
+    let (_, mut sim) =
+        common::one_grain_dropped(&[format!("charging.min_approach_speed={threshold:?}")]);
     let mut slowest = f64::INFINITY;
     for _ in 0..3000 {
         sim.step().unwrap();

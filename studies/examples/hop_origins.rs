@@ -239,10 +239,10 @@ impl Recorder {
                             speed: vin.length(),
                             angle_deg: (-vin.y).atan2(vin.x.abs()).to_degrees(),
                             radius: r,
-                            topspin: b
-                                .spins
-                                .get(i)
-                                .map_or(0.0, |w| -w * r * vin.x.signum() / vin.length()),
+                            // In the impact frame (+x the way it moves), as the table has it.
+                            topspin: b.spins.get(i).map_or(0.0, |w| {
+                                splash::rolling_fraction(vin.x.signum() * w, r, vin.length())
+                            }),
                             // Before the step's contacts charged it.
                             q_in: b.charges.get(i).copied().unwrap_or(0.0),
                             rebound: None,
